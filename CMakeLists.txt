@@ -61,10 +61,12 @@ find_program(RE2C_EXECUTABLE re2c REQUIRED)
 find_package(BISON 3.8 REQUIRED)
 
 enable_testing()
+include(GNUInstallDirs)
 
 add_subdirectory(compiler)
 add_subdirectory(runtime)
 add_subdirectory(tools)
+add_subdirectory(api)
 add_subdirectory(tests)
 if(MORTAR_FUZZ)
   add_subdirectory(tests/fuzz)

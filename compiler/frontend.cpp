@@ -1,6 +1,8 @@
 // The front end's driver.
 #include "compiler/frontend.h"
 
+#include <algorithm>
+
 #include "compiler/codegen.h"
 #include "compiler/parse.h"
 #include "compiler/typecheck.h"
@@ -15,6 +17,15 @@ bool FrontEnd::run_file(const std::string& path, const PreprocessOptions& option
 bool FrontEnd::run_text(const std::string& path, std::string text, const PreprocessOptions& options) {
     preprocess_text(path, std::move(text), options, sources, diags, tokens);
     return finish();
+}
+
+std::vector<std::string> FrontEnd::files_read() const {
+    std::vector<std::string> out;
+    for (uint32_t i = 0; i < sources.file_count(); ++i) {
+        const SourceFile& f = sources.file(i);
+        if (f.on_disk && std::find(out.begin(), out.end(), f.path) == out.end()) out.push_back(f.path);
+    }
+    return out;
 }
 
 bool FrontEnd::finish() {

@@ -27,6 +27,11 @@ struct FrontEnd {
     /// Generates bytecode from a program that checked cleanly; false (with diagnostics) otherwise.
     bool generate(bc::Program& out, bool optimize = true);
 
+    /// The files the preprocessor read from disk: the main file first (for run_file), then each
+    /// #included one in the order first read, each once. Complete up to the point where
+    /// preprocessing stopped, so it is useful after a failed compile too (a watcher's list).
+    std::vector<std::string> files_read() const;
+
     /// Diagnostics rendered in clang's format.
     std::string report() const { return diags.render(sources); }
 

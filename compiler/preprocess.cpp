@@ -641,7 +641,7 @@ bool Preprocessor::push_file(const std::string& path, const std::string& canonic
         m_diags.error(from, fmt::format("cannot read '{}': {}", path, why));
         return false;
     }
-    uint32_t file = m_sm.add_file(path, std::move(text));
+    uint32_t file = m_sm.add_file(path, std::move(text), true);
     FileFrame frame;
     frame.file = file;
     frame.dir = std::filesystem::path(path).parent_path().string();
@@ -971,7 +971,9 @@ void preprocess_file(const std::string& path, const PreprocessOptions& options, 
         out.push_back(end);
         return;
     }
-    preprocess_text(path, std::move(text), options, sm, diags, out);
+    uint32_t file = sm.add_file(path, std::move(text), true);
+    Preprocessor pp(options, sm, diags);
+    pp.run(file, out);
 }
 
 }  // namespace mortar

@@ -4,12 +4,13 @@
 namespace mortar {
 
 SourceManager::SourceManager() {
-    m_files.push_back(std::make_unique<SourceFile>(SourceFile{"<command line>", "", {0}}));
+    m_files.push_back(std::make_unique<SourceFile>(SourceFile{"<command line>", "", {0}, false}));
     m_expansions.push_back(Expansion{"", SourceLoc{}});
 }
 
-uint32_t SourceManager::add_file(std::string path, std::string text) {
+uint32_t SourceManager::add_file(std::string path, std::string text, bool on_disk) {
     auto f = std::make_unique<SourceFile>();
+    f->on_disk = on_disk;
     f->path = std::move(path);
     f->text = std::move(text);
     f->line_starts.push_back(0);

@@ -39,6 +39,7 @@ struct SourceFile {
     std::string path;
     std::string text;
     std::vector<uint32_t> line_starts;  // byte offset of each line's first character
+    bool on_disk = false;               // read from a file, not given as text or made up
 };
 
 /// Owns every file read during a compile and every macro expansion, so locations stay small.
@@ -46,8 +47,9 @@ class SourceManager {
 public:
     SourceManager();
 
-    /// Adds a file's contents under `path`; returns its file index.
-    uint32_t add_file(std::string path, std::string text);
+    /// Adds a file's contents under `path` (`on_disk`: read from the file at that path); returns its
+    /// file index.
+    uint32_t add_file(std::string path, std::string text, bool on_disk = false);
     const SourceFile& file(uint32_t index) const { return *m_files[index]; }
     uint32_t file_count() const { return static_cast<uint32_t>(m_files.size()); }
 

@@ -20,5 +20,5 @@ find_package(Threads REQUIRED)
 target_link_libraries(mortar_render PUBLIC Threads::Threads)
 
 # Image output through OpenImageIO: the only code that links it.
-add_library(mortar_image STATIC render/image_io.cpp)
+add_library(mortar_image STATIC render/image_io.cpp render/cube_map.cpp)
 target_link_libraries(mortar_image PUBLIC mortar_render OpenImageIO::OpenImageIO)

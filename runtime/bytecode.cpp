@@ -363,6 +363,7 @@ private:
         return true;
     }
     bool check_instr(uint32_t pc);
+    bool check_global(size_t index);
     bool check_call(uint32_t pc, const Instr& in);
     bool kind_is(uint32_t reg, char letter, RegKind* generic, bool* generic_set);
 
@@ -514,10 +515,43 @@ bool Verifier::check_call(uint32_t pc, const Instr& in) {
     return true;
 }
 
+// A predefined variable must be one globals.def names, in a register of its type and detail: the
+// host writes the grid's values straight into that register.
+bool Verifier::check_global(size_t index) {
+    struct Known {
+        const char* name;
+        char type, detail;
+    };
+    static constexpr Known kKnown[] = {
+#define MORTAR_GLOBAL(name, type, detail, s, d, l, v, i) {#name, #type[0], #detail[0]},
+#include "runtime/globals.def"
+#undef MORTAR_GLOBAL
+    };
+    const Global& g = m_p.globals[index];
+    std::string where = fmt::format("global {}", index);
+    if (!str_ok(g.name, where) || !reg_ok(g.reg, where)) return false;
+    const std::string& name = m_p.str(g.name);
+    const Known* known = nullptr;
+    for (const Known& k : kKnown)
+        if (name == k.name) known = &k;
+    if (!known) return fail(fmt::format("{}: '{}' is not a predefined variable", where, name));
+    for (size_t j = 0; j < index; ++j)
+        if (m_p.str(m_p.globals[j].name) == name) return fail(fmt::format("{}: '{}' is listed twice", where, name));
+    const Register& r = m_p.regs[g.reg];
+    RegKind kind = known->type == 'f' ? RegKind::Float : RegKind::Triple;
+    if (r.kind != kind || r.length != 1)
+        return fail(fmt::format("{}: '{}' is in a {} register{}, not a {}", where, name, kind_name(r.kind),
+                                r.length != 1 ? " array" : "", kind_name(kind)));
+    if (r.varying != (known->detail == 'V'))
+        return fail(fmt::format("{}: '{}' is {} but its register is {}", where, name,
+                                known->detail == 'V' ? "varying" : "uniform", r.varying ? "varying" : "uniform"));
+    return true;
+}
+
 bool Verifier::run() {
     const Program& p = m_p;
     if (!str_ok(p.name, "shader name")) return false;
-    uint64_t floats = 0;
+    uint64_t floats = 0, vm_floats = 0;
     for (size_t i = 0; i < p.regs.size(); ++i) {
         const Register& r = p.regs[i];
         if (r.length == 0 || r.length > (1u << 20)) return fail(fmt::format("register {} has bad array length {}", i, r.length));
@@ -525,6 +559,9 @@ bool Verifier::run() {
         if (r.name != UINT32_MAX && !str_ok(r.name, fmt::format("register {}", i))) return false;
         floats += static_cast<uint64_t>(components(r.kind)) * r.length;
         if (floats > Limits::kMaxFloatsPerLane) return fail("the registers need more memory than the limit");
+        vm_floats += static_cast<uint64_t>(components(r.kind)) * r.length * (r.varying ? Limits::kLanes : 1);
+        if (vm_floats * sizeof(float) > Limits::kMaxVmBytes)
+            return fail(fmt::format("the registers need more than {} MiB per shader instance", Limits::kMaxVmBytes >> 20));
     }
     if (p.code.empty() || p.code.back().op != Op::END) return fail("the code does not end with END");
     for (uint32_t pc = 0; pc < p.code.size(); ++pc)
@@ -552,8 +589,8 @@ bool Verifier::run() {
         if (q.default_begin > q.default_end || q.default_end > p.code.size())
             return fail(fmt::format("{}: default code range is outside the code", where));
     }
-    for (const Global& g : p.globals)
-        if (!str_ok(g.name, "global") || !reg_ok(g.reg, "global")) return false;
+    for (size_t i = 0; i < p.globals.size(); ++i)
+        if (!check_global(i)) return false;
     uint32_t last = 0;
     for (const LineEntry& l : p.lines) {
         if (l.pc >= p.code.size() || l.pc < last) return fail("the line table is out of order or outside the code");

@@ -116,6 +116,10 @@ struct Limits {
     static constexpr uint32_t kMaxCode = 1u << 24;
     static constexpr uint32_t kMaxStrings = 1u << 20;
     static constexpr uint32_t kMaxStringBytes = 1u << 24;
+    /// Points per grid the VM sizes varying registers for (vm.h's kGridSize must not exceed it).
+    static constexpr uint32_t kLanes = 256;
+    /// Register storage of one VM (varying registers times kLanes, uniform ones once).
+    static constexpr uint64_t kMaxVmBytes = uint64_t{256} << 20;
 };
 
 /// A fingerprint of runtime/builtins.def (names, signatures, order): builtin ids in a .slo are

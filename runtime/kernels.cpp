@@ -457,7 +457,7 @@ void k_match(Exec& x, const PInstr& in) {
 // illuminance), the surface being lit (surface, in a light shader), the renderer (attribute,
 // option, rendererinfo). No atmosphere, displacement or volume shader is bound to this renderer's
 // objects, so atmosphere, displacement, incident and opposite find nothing.
-enum class Source { Light, Surface, Attribute, Option, Renderer, None };
+enum class Source { Light, Surface, Displacement, Attribute, Option, Renderer, None };
 
 const LightValues* gathered_light(Exec& x) {
     for (auto f = x.frames.rbegin(); f != x.frames.rend(); ++f)
@@ -485,6 +485,8 @@ bool renderer_info(std::string_view name, NamedValue& out, std::vector<float>& n
     return false;
 }
 
+void answer(Exec& x, const PInstr& in, uint32_t out_arg, bool found, const NamedValue& v);
+
 template <Source S> void k_message(Exec& x, const PInstr& in) {
     const std::string& name = str_arg(x, in, 1);
     NamedValue v;
@@ -497,12 +499,21 @@ template <Source S> void k_message(Exec& x, const PInstr& in) {
     } else if constexpr (S == Source::Surface) {
         const Vm* s = services(x).surface_shader();
         found = s && s->param_value(name, v);
+    } else if constexpr (S == Source::Displacement) {
+        const Vm* d = services(x).displacement_shader();
+        found = d && d->param_value(name, v);
     } else if constexpr (S == Source::Attribute || S == Source::Option) {
         found = services(x).info(S == Source::Attribute ? "attribute" : "option", name, v);
     } else if constexpr (S == Source::Renderer) {
         found = renderer_info(name, v, numbers, text);
     }
-    const uint32_t out_reg = arg_reg(x, in, 2);
+    answer(x, in, 2, found, v);
+}
+
+// A query's result: when `found` and v has the type of output argument `out_arg`, the value goes
+// there and the call's result is 1; else the output is left alone and the result is 0.
+void answer(Exec& x, const PInstr& in, uint32_t out_arg, bool found, const NamedValue& v) {
+    const uint32_t out_reg = arg_reg(x, in, out_arg);
     const bc::Register& out = program(x).regs[out_reg];
     // The types must agree; an array output takes the leading elements of a longer value.
     if (found && (v.kind != out.kind || (out.length > 1 ? v.length < out.length : v.length != 1))) found = false;
@@ -510,7 +521,7 @@ template <Source S> void k_message(Exec& x, const PInstr& in) {
         if (v.text) string_reg(x, out_reg) = *v.text;
     } else if (found) {
         const int floats = bc::components(out.kind) * static_cast<int>(out.length);
-        float* d = in.p[2];
+        float* d = in.p[out_arg];
         auto src = [&](int k, int i) { return v.varying ? v.data[k * N + i] : v.data[k]; };
         if (out.varying) {
             for_active(x, [&](int i) {
@@ -545,14 +556,30 @@ void k_depth(Exec& x, const PInstr& in) {
     for_active(x, [&](int i) { d[i] = at(i); });
 }
 
-// trace(P, R): this renderer traces no rays, and RI 3.2 15.6 has trace return 0 then.
+// trace(P, R): the light arriving along direction R, which a host answers as the environment map
+// "raytrace" (the renderer: its sky, all a ray leaving one convex object can reach). A host that
+// traces nothing gives 0, as RI 3.2 15.6 allows. A point sample: trace() has no filter options.
 void k_trace(Exec& x, const PInstr& in) {
     float* d = in.p[0];
-    if (!in.varying[0]) {
-        d[0] = d[1] = d[2] = 0.0f;
-        return;
-    }
-    for_active(x, [&](int i) { Lane<Vec3>::store(d, i, Vec3(0.0f)); });
+    const bool varying = in.varying[0];
+    std::vector<int> lanes;
+    std::vector<TextureLookup> at;
+    auto add = [&](int i) {
+        TextureLookup l;
+        const uint32_t r = arg_reg(x, in, 2);
+        for (int c = 0; c < 3; ++c) l.R[c] = reg_varying(x, r) ? reg_ptr(x, r)[c * N + i] : reg_ptr(x, r)[c];
+        lanes.push_back(i);
+        at.push_back(l);
+    };
+    if (varying) for_active(x, add);
+    else add(0);
+    std::vector<float> out(at.size() * 3, 0.0f);
+    const TextureSource* src = services(x).textures();
+    std::string error;
+    if (!src || !src->environment("raytrace", TextureOptions{}, 3, static_cast<int>(at.size()), at.data(), out.data(), error))
+        std::fill(out.begin(), out.end(), 0.0f);
+    for (size_t k = 0; k < lanes.size(); ++k)
+        for (int c = 0; c < 3; ++c) d[varying ? c * N + lanes[k] : c] = out[k * 3 + static_cast<size_t>(c)];
 }
 
 // random(): a hash of the grid's seed, the lane and how many random() calls ran before, so the
@@ -783,7 +810,7 @@ template <MapKind K, int Channels> void k_map(Exec& x, const PInstr& in) {
         else if (opt == "swidth") o.swidth = f;
         else if (opt == "twidth") o.twidth = f;
         else if (opt == "fill") o.fill = f;
-        else if (opt == "__channel") o.first_channel = static_cast<int>(f);
+        else if (opt == "__channel") o.first_channel = f >= 0 && f < 1024 ? static_cast<int>(f) : 1024;  // NaN or huge: past every channel
         else warn_once(x, "option " + opt, fmt::format("{}() ignores the unknown option \"{}\"", env ? "environment" : "texture", opt));
     }
     const float* u = services(x).u_wraps() ? deriv_global(x, 0) : nullptr;
@@ -848,6 +875,26 @@ template <MapKind K, int Channels> void k_map(Exec& x, const PInstr& in) {
         const int i = varying ? lanes[k] : 0;
         for (int c = 0; c < Channels; ++c) d[varying ? c * N + i : c] = out[k * Channels + static_cast<size_t>(c)];
     }
+}
+
+// textureinfo(file, name, output): what the host's texture source says about the map (RI 3.2
+// 15.7), with message passing's rule: 1 and the value when its type is the output's, else 0.
+// Asking is not an error, so a file that cannot be read gives 0 and no warning.
+void k_textureinfo(Exec& x, const PInstr& in) {
+    const TextureSource* src = services(x).textures();
+    TextureInfo info;
+    bool found = src && src->info(str_arg(x, in, 1), str_arg(x, in, 2), info);
+    NamedValue v;
+    v.kind = info.kind;
+    if (info.kind == RegKind::String) {
+        v.text = &info.text;
+    } else {
+        const size_t per = static_cast<size_t>(bc::components(info.kind));
+        v.length = static_cast<uint32_t>(info.numbers.size() / per);
+        v.data = info.numbers.data();
+        found = found && v.length > 0 && info.numbers.size() % per == 0;
+    }
+    answer(x, in, 3, found, v);
 }
 
 // --- the registry ----------------------------------------------------------------------------------
@@ -971,13 +1018,13 @@ const Table& registry() {
         {"atmosphere f(s,&n)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
         {"atmosphere f(s,&s)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
         {"atmosphere f(s,&m)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
-        {"displacement f(s,&f)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
-        {"displacement f(s,&c)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
-        {"displacement f(s,&p)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
-        {"displacement f(s,&v)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
-        {"displacement f(s,&n)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
-        {"displacement f(s,&s)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
-        {"displacement f(s,&m)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
+        {"displacement f(s,&f)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::Displacement>); }},
+        {"displacement f(s,&c)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::Displacement>); }},
+        {"displacement f(s,&p)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::Displacement>); }},
+        {"displacement f(s,&v)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::Displacement>); }},
+        {"displacement f(s,&n)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::Displacement>); }},
+        {"displacement f(s,&s)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::Displacement>); }},
+        {"displacement f(s,&m)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::Displacement>); }},
         {"incident f(s,&f)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
         {"incident f(s,&c)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
         {"incident f(s,&p)", [](const PInstr&, const SelectContext&) { return fixed(&k_message<Source::None>); }},
@@ -1041,6 +1088,10 @@ const Table& registry() {
         {"environment c(s,v,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_map<MapKind::Environment, 3>); }},
         {"environment f(s,v,v,v,v,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_map<MapKind::Environment4, 1>); }},
         {"environment c(s,v,v,v,v,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_map<MapKind::Environment4, 3>); }},
+        {"textureinfo f(s,s,&f)", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
+        {"textureinfo f(s,s,&f[])", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
+        {"textureinfo f(s,s,&s)", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
+        {"textureinfo f(s,s,&m)", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
         {"__spacematrix m(s,s)", [](const PInstr&, const SelectContext&) { return fixed(&k_spacematrix); }},
         {"determinant f(m)", [](const PInstr& in, const SelectContext&) { return lanes<&determinant_m>(in); }},
         {"translate m(m,v)", [](const PInstr& in, const SelectContext&) { return lanes<&translate_m>(in); }},

@@ -17,6 +17,7 @@ class Vm;
 
 /// The most points one grid holds. Registers are sized for it.
 constexpr int kGridSize = 256;
+static_assert(kGridSize <= static_cast<int>(bc::Limits::kLanes), "the verifier bounds VM memory for kLanes points");
 
 /// How texture() and environment() filter (their "name", value options).
 struct TextureOptions {
@@ -32,6 +33,14 @@ struct TextureLookup {
     float R[3] = {}, dRdx[3] = {}, dRdy[3] = {};                  // environment(): a direction
 };
 
+/// One answer of textureinfo(): numbers of `kind` (a matrix is 16 floats in RSL order; an array
+/// holds several values one after another), or text for kind String.
+struct TextureInfo {
+    bc::RegKind kind = bc::RegKind::Float;
+    std::vector<float> numbers;
+    std::string text;
+};
+
 /// Reads texture and environment maps for the VM (the renderer's is OpenImageIO's texture system;
 /// the VM itself links no image library).
 class TextureSource {
@@ -43,6 +52,14 @@ public:
                          float* out, std::string& error) const = 0;
     virtual bool environment(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at,
                              float* out, std::string& error) const = 0;
+    /// textureinfo(): what the map `file` says about `name` ("resolution", "type", "channels",
+    /// "viewingmatrix", "projectionmatrix"); false if the file cannot be read or does not say.
+    virtual bool info(std::string_view file, std::string_view name, TextureInfo& out) const {
+        (void)file;
+        (void)name;
+        (void)out;
+        return false;
+    }
 };
 
 /// What the VM asks of its host (the renderer, or a test's grid runner): coordinate systems,
@@ -87,6 +104,9 @@ public:
     virtual noise::Variant noise_variant() const { return noise::Variant::Gradient; }
     /// The surface shader of the point being lit, for a light shader's surface(); null if none.
     virtual const Vm* surface_shader() const { return nullptr; }
+    /// The displacement shader that ran on this grid before the surface, for displacement()
+    /// message passing (its output parameters); null if none did.
+    virtual const Vm* displacement_shader() const { return nullptr; }
     /// attribute(name) (kind "attribute") or option(name) (kind "option"); false if unknown.
     virtual bool info(std::string_view kind, std::string_view name, NamedValue& out) const {
         (void)kind;

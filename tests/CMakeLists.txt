@@ -41,11 +41,31 @@ target_compile_definitions(tools_tests PRIVATE
   MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   MORTAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(tools_tests slc slinfo slrun slrender)
+# --help, --version, exit statuses and which stream gets what, for every program in tools/.
+target_sources(tools_tests PRIVATE tools/cli_test.cpp)
+add_dependencies(tools_tests builtin_coverage)
 gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
+
+# slrender --serve over HTTP (a real server on a free port); reads the PNGs back with OpenImageIO.
+add_executable(serve_tests tools/serve_test.cpp)
+target_link_libraries(serve_tests PRIVATE OpenImageIO::OpenImageIO PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+                      GTest::gtest GTest::gtest_main)
+target_include_directories(serve_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(serve_tests PRIVATE MORTAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(serve_tests slrender)
+gtest_discover_tests(serve_tests DISCOVERY_TIMEOUT 60)
+
+# slrender --watch with its shader rewritten underneath it; reads the PNGs back with OpenImageIO.
+add_executable(watch_tests tools/watch_test.cpp)
+target_link_libraries(watch_tests PRIVATE OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
+target_include_directories(watch_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(watch_tests PRIVATE MORTAR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(watch_tests slrender)
+gtest_discover_tests(watch_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(render_tests render/render_test.cpp render/textures_test.cpp)
 target_sources(render_tests PRIVATE render/native_match_test.cpp)
-target_sources(render_tests PRIVATE render/classic_test.cpp)
+target_sources(render_tests PRIVATE render/classic_test.cpp render/displacement_test.cpp render/projection_test.cpp)
 target_link_libraries(render_tests PRIVATE mortar_compiler mortar_render GTest::gtest GTest::gtest_main)
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(render_tests PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -77,4 +97,18 @@ add_executable(stability_report stability/stability_report.cpp)
 target_link_libraries(stability_report PRIVATE mortar_compiler mortar_render)
 target_include_directories(stability_report PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(stability_report PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_sources(golden_tests PRIVATE render/texture_test.cpp)
+target_sources(golden_tests PRIVATE render/texture_test.cpp render/skybox_test.cpp)
+target_sources(golden_tests PRIVATE render/cubemap_test.cpp render/textureinfo_test.cpp)
+
+# The embedding API through its shared libraries, as a host links them (include/mortar/).
+add_executable(api_tests api/api_test.cpp)
+target_link_libraries(api_tests PRIVATE Mortar::mortar Mortar::mortar_image GTest::gtest GTest::gtest_main)
+target_include_directories(api_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(api_tests PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(api_tests DISCOVERY_TIMEOUT 60)
+
+# cmake --install into a temporary prefix, then examples/embed built against it with find_package(Mortar).
+add_test(NAME Install.ExampleBuildsAgainstTheInstalledPackage
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CXX_COMPILER} "$<$<BOOL:${MORTAR_SANITIZE}>:-fsanitize=address,undefined>")
+set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 300)

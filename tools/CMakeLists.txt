@@ -9,7 +9,7 @@ foreach(shader ${MORTAR_SHIPPED_SHADERS})
 endforeach()
 configure_file(embedded_shaders.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp @ONLY)
 
-add_library(mortar_tools STATIC tool_util.cpp interrupt.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+add_library(mortar_tools STATIC tool_util.cpp interrupt.cpp watch.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(mortar_tools PUBLIC mortar_compiler mortar_bytecode Threads::Threads)
 
@@ -24,6 +24,23 @@ target_link_libraries(slrun PRIVATE mortar_tools mortar_runtime CLI11::CLI11)
 
 add_executable(slrender slrender.cpp)
 target_link_libraries(slrender PRIVATE mortar_tools mortar_image CLI11::CLI11)
+
+# slrender --serve, the live preview (serve.cpp), with its page (serve/) compiled in as byte arrays.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+find_package(nlohmann_json 3 REQUIRED GLOBAL)
+file(GLOB_RECURSE MORTAR_SERVE_ASSETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/serve/*)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DASSET_DIR=${CMAKE_CURRENT_SOURCE_DIR}/serve
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+  DEPENDS ${MORTAR_SERVE_ASSETS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+  COMMENT "Embedding the preview page (tools/serve/)")
+add_library(mortar_serve STATIC serve.cpp ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp)
+target_link_libraries(mortar_serve PUBLIC mortar_tools mortar_image PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+target_link_libraries(slrender PRIVATE mortar_serve)
+
+install(TARGETS slc slinfo slrun slrender RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The RI 3.2 builtin coverage table of docs/language.md (a development tool, not installed).
 add_executable(builtin_coverage builtin_coverage.cpp)

@@ -16,6 +16,7 @@
 #include "runtime/builtin_rows.h"
 #include "runtime/bytecode.h"
 #include "runtime/vm.h"
+#include "tools/tool_util.h"
 
 using namespace mortar;
 
@@ -59,10 +60,10 @@ const Reference kRsl[] = {
     {"specularbrdf", "15.6", "exponent 8/roughness, like specular"}, {"phong", "15.6", ""},
     {"trace", "15.6", "no rays are traced: 0, as the specification allows"},
     {"texture", "15.7", "through OpenImageIO's texture system; options blur, width, swidth, twidth, fill, filter; channel selection"},
-    {"environment", "15.7", "lat-long maps through OpenImageIO"},
+    {"environment", "15.7", "lat-long maps through OpenImageIO; cube maps (six files or a cross) sampled by Mortar (docs/textures.md)"},
     {"shadow", "15.7", "shadow maps are outside this renderer (one object, no shadows)"},
-    {"textureinfo", "15.7", "texture maps are not read yet"},
-    {"atmosphere", "15.8", "no atmosphere shader is bound: 0"}, {"displacement", "15.8", "no displacement shader is bound yet: 0"},
+    {"textureinfo", "15.7", "\"resolution\", \"type\", \"channels\", \"viewingmatrix\", \"projectionmatrix\""},
+    {"atmosphere", "15.8", "no atmosphere shader is bound: 0"}, {"displacement", "15.8", "the output parameters of the displacement shader that ran on the grid (slrender --displacement); 0 with none"},
     {"lightsource", "15.8", ""}, {"surface", "15.8", ""},
     {"incident", "15.8", "volume shaders only; none is bound: 0"}, {"opposite", "15.8", "volume shaders only; none is bound: 0"},
     {"attribute", "15.8", "knows \"identifier:name\""}, {"option", "15.8", "knows \"Format\""},
@@ -187,6 +188,20 @@ std::string table(const std::vector<Line>& lines, int& implemented) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+        std::fputs("builtin_coverage: print the RenderMan Interface 3.2 builtin coverage table (Markdown).\n"
+                   "Usage: builtin_coverage [--check FILE]\n"
+                   "  --check FILE  check that FILE holds this table, current, with at least 90% of builtins running\n"
+                   "  --help        print this help and exit\n"
+                   "  --version     print the version and exit\n"
+                   "Exit status: 0 success, 1 the table in FILE is missing, out of date or under 90%, 2 a usage error.\n",
+                   stdout);
+        return 0;
+    }
+    if (argc == 2 && std::string(argv[1]) == "--version") {
+        std::printf("builtin_coverage (Mortar) %s\n", mortar::tools::kVersion);
+        return 0;
+    }
     int implemented = 0;
     std::vector<Line> lines = survey();
     std::string t = table(lines, implemented);
@@ -213,7 +228,7 @@ int main(int argc, char** argv) {
         return 0;
     }
     if (argc != 1) {
-        std::fprintf(stderr, "usage: builtin_coverage [--check FILE]\n");
+        std::fprintf(stderr, "usage: builtin_coverage [--check FILE] (--help for more)\n");
         return 2;
     }
     std::fputs(t.c_str(), stdout);

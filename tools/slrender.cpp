@@ -13,22 +13,27 @@
 #include "runtime/render/image_io.h"
 #include "runtime/render/render.h"
 #include "tools/interrupt.h"
+#include "tools/serve.h"
 #include "tools/tool_util.h"
+#include "tools/watch.h"
 
 namespace {
 
 using namespace mortar;
 
 // SHADER[:name=value,...]: a component list continues the previous setting (from=0,1,-4).
-bool parse_light(const std::string& spec, render::ShaderInstance& out, std::string& error) {
+// `kind` is the kind of shader the option takes (a light, a displacement).
+bool parse_shader_spec(const std::string& spec, bc::ShaderKind kind, const std::vector<std::string>& includes,
+                       render::ShaderInstance& out, std::string& error) {
     auto colon = spec.find(':');
     std::string name = spec.substr(0, colon);
-    if (!tools::load_named_shader(name, {}, out.program, error)) {
-        if (error.empty()) error = fmt::format("light '{}' does not compile", name);
+    const char* what = kind == bc::ShaderKind::Light ? "light" : "displacement shader";
+    if (!tools::load_named_shader(name, includes, out.program, error)) {
+        if (error.empty()) error = fmt::format("{} '{}' does not compile", what, name);
         return false;
     }
-    if (out.program.kind != bc::ShaderKind::Light) {
-        error = fmt::format("'{}' is a {} shader, not a light", name, bc::shader_kind_name(out.program.kind));
+    if (out.program.kind != kind) {
+        error = fmt::format("'{}' is a {} shader, not a {}", name, bc::shader_kind_name(out.program.kind), what);
         return false;
     }
     if (colon == std::string::npos) return true;
@@ -63,7 +68,7 @@ int main(int argc, char** argv) {
                  "distantlight from the upper left behind the camera (from -1,1.5,-2 to the origin).\n"
                  "Exit status: 0 success, 1 a shader, render or output error, 2 a usage error."};
     app.set_version_flag("--version", std::string("slrender (Mortar) ") + tools::kVersion);
-    std::string shader, output, object = "sphere", filter = "box", noise_name = "gradient";
+    std::string shader, output, object = "sphere", filter = "box", noise_name = "gradient", displacement, environment;
     std::vector<int> res{512, 512};
     int spp = 1, threads = 1;
     uint32_t seed = 1;
@@ -88,6 +93,15 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"gradient", "value", "improved", "simplex"}));
     app.add_option("--param", params, "set a shader parameter: NAME=V1[,V2,...] or NAME=\"text\"")->type_name("NAME=VALUE");
     app.add_option("--light", lights, "add a light: SHADER[:name=value,...] (replaces the default rig)")->type_name("SPEC");
+    app.add_option("--displacement", displacement,
+                   "run a displacement shader before the surface: SHADER[:name=value,...]; rays hit the undisplaced "
+                   "object, so it bumps the shading without moving the silhouette")
+        ->type_name("SPEC");
+    app.add_option("--environment", environment,
+                   "an environment map (lat-long, a cube cross, or six faces NAME_%s.EXT) drawn behind the object; "
+                   "shaders reach it by name and as "
+                   "environment(\"raytrace\", R) and trace()")
+        ->type_name("FILE");
     app.add_option("--camera", camera, "camera position in world space (default 0 0 -4.7)")->expected(3)->type_name("X Y Z");
     app.add_option("--look-at", look_at, "the point the camera looks at (default: the origin)")->expected(3)->type_name("X Y Z");
     app.add_flag("--progress", progress, "show the progress bar even when stderr is not a terminal");
@@ -100,10 +114,25 @@ int main(int argc, char** argv) {
     app.add_flag("--stats", stats, "print the time spent compiling, shading and writing, and the VM's instructions per sample");
     app.add_flag("--check-nan", check_nan, "trace the first NaN or infinity to the shader line and instruction that made it");
     app.add_option("-I", includes, "#include search path for a .sl file")->type_name("DIR")->allow_extra_args(false);
+    std::string serve_port;
+    auto* serve = app.add_option("--serve", serve_port, "serve a live preview (editor, controls, image) on "
+                                                        "http://127.0.0.1:PORT/ (default 8731; 0: any free port)")
+                      ->expected(0, 1)->type_name("[PORT]");
+    bool watch = false;
+    app.add_flag("--watch", watch, "render, then render again each time the shader file or a file it #includes changes, "
+                                   "until Ctrl-C; a failed compile or render keeps the last good image")
+        ->excludes(serve);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : 2;
+    }
+    if (serve->count())
+        return tools::serve({.shader = shader, .includes = includes, .port = serve_port,
+                             .threads = app.count("--threads") ? threads : 0});
+    if (std::string why; watch && !tools::watchable(shader, why)) {
+        std::fprintf(stderr, "error: --watch %s\n", why.c_str());
+        return 2;
     }
     constexpr int kMaxSide = 16384;
     if (res[0] < 1 || res[1] < 1 || res[0] > kMaxSide || res[1] > kMaxSide) {
@@ -118,129 +147,154 @@ int main(int argc, char** argv) {
     }
     // SIGINT and SIGTERM stop the render at the next grid; nothing half written is left behind.
     tools::catch_interrupts();
-    auto t0 = std::chrono::steady_clock::now();
-    std::string name = shader.empty() ? "brick" : shader, error;
-    render::ShaderInstance surface;
-    if (!tools::load_named_shader(name, includes, surface.program, error)) {
-        if (!error.empty()) std::fprintf(stderr, "error: %s\n", error.c_str());
-        return 1;
-    }
-    if (surface.program.kind != bc::ShaderKind::Surface) {
-        std::fprintf(stderr, "error: %s: slrender renders surface shaders; this is a %s shader\n", name.c_str(),
-                     bc::shader_kind_name(surface.program.kind));
-        return 1;
-    }
-    for (const auto& p : params) {
-        tools::ParamValue v;
-        if (!tools::parse_param(surface.program, p, v, error)) {
-            std::fprintf(stderr, "error: --param %s\n", error.c_str());
+    // One compile, render and write; --watch repeats it. Returns the exit status; `sources` (if given)
+    // receives the files the compile read.
+    bool wrote = false;
+    auto render_frame = [&](std::vector<std::string>* sources) -> int {
+        auto t0 = std::chrono::steady_clock::now();
+        std::string name = shader.empty() ? "brick" : shader, error;
+        render::ShaderInstance surface;
+        if (!tools::load_named_shader(name, includes, surface.program, error, sources)) {
+            if (!error.empty()) std::fprintf(stderr, "error: %s\n", error.c_str());
+            return 1;
+        }
+        if (surface.program.kind != bc::ShaderKind::Surface) {
+            std::fprintf(stderr, "error: %s: slrender renders surface shaders; this is a %s shader\n", name.c_str(),
+                         bc::shader_kind_name(surface.program.kind));
+            return 1;
+        }
+        for (const auto& p : params) {
+            tools::ParamValue v;
+            if (!tools::parse_param(surface.program, p, v, error)) {
+                std::fprintf(stderr, "error: --param %s\n", error.c_str());
+                return 2;
+            }
+            if (v.is_string) surface.string_params.emplace_back(v.name, v.text);
+            else surface.params.emplace_back(v.name, v.numbers);
+        }
+        std::vector<render::ShaderInstance> rig;
+        std::vector<std::string> light_specs = lights;
+        if (light_specs.empty()) light_specs = {"ambientlight:intensity=0.2", "distantlight:from=-1,1.5,-2,to=0,0,0"};
+        for (const auto& spec : light_specs) {
+            render::ShaderInstance l;
+            if (!parse_shader_spec(spec, bc::ShaderKind::Light, includes, l, error)) {
+                std::fprintf(stderr, "error: --light %s: %s\n", spec.c_str(), error.c_str());
+                return lights.empty() ? 1 : 2;
+            }
+            rig.push_back(std::move(l));
+        }
+        render::ShaderInstance displacer;
+        if (!displacement.empty() &&
+            !parse_shader_spec(displacement, bc::ShaderKind::Displacement, includes, displacer, error)) {
+            std::fprintf(stderr, "error: --displacement %s: %s\n", displacement.c_str(), error.c_str());
             return 2;
         }
-        if (v.is_string) surface.string_params.emplace_back(v.name, v.text);
-        else surface.params.emplace_back(v.name, v.numbers);
-    }
-    std::vector<render::ShaderInstance> rig;
-    std::vector<std::string> light_specs = lights;
-    if (light_specs.empty()) light_specs = {"ambientlight:intensity=0.2", "distantlight:from=-1,1.5,-2,to=0,0,0"};
-    for (const auto& spec : light_specs) {
-        render::ShaderInstance l;
-        if (!parse_light(spec, l, error)) {
-            std::fprintf(stderr, "error: --light %s: %s\n", spec.c_str(), error.c_str());
-            return lights.empty() ? 1 : 2;
+        std::error_code ec;
+        if (!environment.empty() && !std::filesystem::is_regular_file(environment, ec) && environment.find("%s") == std::string::npos) {
+            std::fprintf(stderr, "error: --environment %s: no such file\n", environment.c_str());
+            return 2;
         }
-        rig.push_back(std::move(l));
-    }
-    if (output.empty()) output = surface.program.str(surface.program.name) + ".png";
-    std::error_code ec;
-    if (!shader.empty() && std::filesystem::exists(shader, ec) && std::filesystem::exists(output, ec) &&
-        std::filesystem::equivalent(shader, output, ec)) {
-        std::fprintf(stderr, "error: -o %s would overwrite the shader itself\n", output.c_str());
-        return 2;
-    }
-    if (!render::can_write(output, error)) {
-        std::fprintf(stderr, "error: -o %s: %s\n", output.c_str(), error.c_str());
-        return 2;
-    }
-    auto t1 = std::chrono::steady_clock::now();
-    render::RenderOptions opt;
-    opt.width = res[0];
-    opt.height = res[1];
-    opt.spp = spp;
-    opt.seed = seed;
-    opt.filter = filter == "gaussian" ? render::Filter::Gaussian : render::Filter::Box;
-    noise::variant_from_name(noise_name, opt.noise);
-    opt.check_nonfinite = check_nan;
-    std::unique_ptr<TextureSource> textures = render::make_texture_source();
-    opt.textures = textures.get();
-    opt.aovs = aovs;
-    if (!aovs.empty() && std::filesystem::path(output).extension() != ".exr") {
-        std::fprintf(stderr, "error: --aov needs an OpenEXR output (.exr), not %s\n", output.c_str());
-        return 2;
-    }
-    opt.threads = threads;
-    opt.object = object == "plane" ? render::Object::Plane : render::Object::Sphere;
-    opt.camera.fov = fov;
-    if (!camera.empty())
-        for (int i = 0; i < 3; ++i) opt.camera.position[i] = camera[static_cast<size_t>(i)];
-    if (!crop.empty())
-        for (int i = 0; i < 4; ++i) opt.crop[i] = crop[static_cast<size_t>(i)];
-    if (!look_at.empty())
-        for (int i = 0; i < 3; ++i) opt.camera.look_at[i] = look_at[static_cast<size_t>(i)];
-    if (!background.empty())
-        for (int i = 0; i < 3; ++i) opt.background[i] = background[static_cast<size_t>(i)];
-    // A progress bar on a terminal, for renders that take more than half a second.
-    bool tty = progress || isatty(fileno(stderr));
-    bool drew = false;
-    int shown = -1;
-    if (tty)
-        opt.progress = [&, start = std::chrono::steady_clock::now()](int done, int total) {
-            if (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(500) && !drew) return;
-            drew = true;
-            int width = 40, filled = done * width / total;
-            if (done * 100 / total == shown) return;
-            shown = done * 100 / total;
-            std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(static_cast<size_t>(filled), '#').c_str(),
-                         std::string(static_cast<size_t>(width - filled), ' ').c_str(), done * 100 / total);
-            if (done == total) std::fputs("\n", stderr);
-            std::fflush(stderr);
-        };
-    render::Image image;
-    render::RenderStats st;
-    opt.cancel = &tools::interrupted();
-    const std::string untouched =
-        std::filesystem::exists(output, ec) ? "no image written, " + output + " left as it was" : "no image written";
-    if (!render::render(surface, rig, opt, image, st, error)) {
-        if (tools::interrupted()) {
-            if (drew) std::fputc('\n', stderr);
-            tools::stop_for_interrupt("slrender", untouched);
+        if (output.empty()) output = surface.program.str(surface.program.name) + ".png";
+        if (!shader.empty() && std::filesystem::exists(shader, ec) && std::filesystem::exists(output, ec) &&
+            std::filesystem::equivalent(shader, output, ec)) {
+            std::fprintf(stderr, "error: -o %s would overwrite the shader itself\n", output.c_str());
+            return 2;
         }
-        std::fprintf(stderr, "error: %s\n", error.c_str());
-        return 1;
-    }
-    auto t2 = std::chrono::steady_clock::now();
-    auto write = [&](const std::string& file, std::string& e) { return render::write_image(file, image, e); };
-    if (!tools::write_unless_interrupted(output, write, "slrender", untouched, error)) {
-        std::fprintf(stderr, "error: %s: %s\n", output.c_str(), error.c_str());
-        return 1;
-    }
-    auto t3 = std::chrono::steady_clock::now();
-    auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-    std::printf("slrender: wrote %s (%dx%d, %d spp, %s on a %s, %.2f s)\n", output.c_str(), image.width, image.height, spp,
-                surface.program.str(surface.program.name).c_str(), object.c_str(), secs(t0, t3));
-    if (stats) {
-        double samples = static_cast<double>(st.samples);
-        std::printf("  compile %.3f s, shade %.3f s, write %.3f s; %.0f samples shaded, %.2f M samples/s; "
-                    "%.3f VM instructions per sample (%.1f per grid)\n",
-                    secs(t0, t1), secs(t1, t2), secs(t2, t3), samples, samples / st.shade_seconds / 1e6,
-                    samples > 0 ? static_cast<double>(st.instructions) / samples : 0.0,
-                    st.grids ? static_cast<double>(st.instructions) / static_cast<double>(st.grids) : 0.0);
-        std::printf("  %llu NaN or infinite samples\n", static_cast<unsigned long long>(st.nonfinite_samples));
-    }
-    for (const std::string& w : st.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-    if (!st.first_nonfinite.empty()) std::fprintf(stderr, "slrender: first NaN or infinity: %s\n", st.first_nonfinite.c_str());
-    if (st.nonfinite_samples > 0)
-        std::fprintf(stderr, "warning: %llu samples came out NaN or infinite and were shaded black%s\n",
-                     static_cast<unsigned long long>(st.nonfinite_samples),
-                     check_nan ? "" : " (--check-nan traces the first one to its shader line)");
-    return 0;
+        if (!render::can_write(output, error)) {
+            std::fprintf(stderr, "error: -o %s: %s\n", output.c_str(), error.c_str());
+            return 2;
+        }
+        auto t1 = std::chrono::steady_clock::now();
+        render::RenderOptions opt;
+        opt.width = res[0];
+        opt.height = res[1];
+        opt.spp = spp;
+        opt.seed = seed;
+        opt.filter = filter == "gaussian" ? render::Filter::Gaussian : render::Filter::Box;
+        noise::variant_from_name(noise_name, opt.noise);
+        opt.check_nonfinite = check_nan;
+        std::unique_ptr<TextureSource> textures = render::make_texture_source();
+        opt.textures = textures.get();
+        opt.environment = environment;
+        if (!displacement.empty()) opt.displacement = &displacer;
+        opt.aovs = aovs;
+        if (!aovs.empty() && std::filesystem::path(output).extension() != ".exr") {
+            std::fprintf(stderr, "error: --aov needs an OpenEXR output (.exr), not %s\n", output.c_str());
+            return 2;
+        }
+        opt.threads = threads;
+        opt.object = object == "plane" ? render::Object::Plane : render::Object::Sphere;
+        opt.camera.fov = fov;
+        if (!camera.empty())
+            for (int i = 0; i < 3; ++i) opt.camera.position[i] = camera[static_cast<size_t>(i)];
+        if (!crop.empty())
+            for (int i = 0; i < 4; ++i) opt.crop[i] = crop[static_cast<size_t>(i)];
+        if (!look_at.empty())
+            for (int i = 0; i < 3; ++i) opt.camera.look_at[i] = look_at[static_cast<size_t>(i)];
+        if (!background.empty())
+            for (int i = 0; i < 3; ++i) opt.background[i] = background[static_cast<size_t>(i)];
+        // A progress bar on a terminal, for renders that take more than half a second.
+        bool tty = progress || isatty(fileno(stderr));
+        bool drew = false;
+        int shown = -1;
+        if (tty)
+            opt.progress = [&, start = std::chrono::steady_clock::now()](int done, int total) {
+                if (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(500) && !drew) return;
+                drew = true;
+                int width = 40, filled = done * width / total;
+                if (done * 100 / total == shown) return;
+                shown = done * 100 / total;
+                std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(static_cast<size_t>(filled), '#').c_str(),
+                             std::string(static_cast<size_t>(width - filled), ' ').c_str(), done * 100 / total);
+                if (done == total) std::fputs("\n", stderr);
+                std::fflush(stderr);
+            };
+        render::Image image;
+        render::RenderStats st;
+        opt.cancel = &tools::interrupted();
+        const std::string untouched =
+            std::filesystem::exists(output, ec) ? "no image written, " + output + " left as it was" : "no image written";
+        if (!render::render(surface, rig, opt, image, st, error)) {
+            if (tools::interrupted()) {
+                if (drew) std::fputc('\n', stderr);
+                tools::stop_for_interrupt("slrender", untouched);
+            }
+            std::fprintf(stderr, "error: %s\n", error.c_str());
+            return 1;
+        }
+        auto t2 = std::chrono::steady_clock::now();
+        auto write = [&](const std::string& file, std::string& e) { return render::write_image(file, image, e); };
+        if (!tools::write_unless_interrupted(output, write, "slrender", untouched, error)) {
+            std::fprintf(stderr, "error: %s: %s\n", output.c_str(), error.c_str());
+            return 1;
+        }
+        auto t3 = std::chrono::steady_clock::now();
+        auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
+        std::printf("slrender: wrote %s (%dx%d, %d spp, %s on a %s, %.2f s)\n", output.c_str(), image.width, image.height, spp,
+                    surface.program.str(surface.program.name).c_str(), object.c_str(), secs(t0, t3));
+        wrote = true;
+        if (stats) {
+            double samples = static_cast<double>(st.samples);
+            std::printf("  compile %.3f s, shade %.3f s, write %.3f s; %.0f samples shaded, %.2f M samples/s; "
+                        "%.3f VM instructions per sample (%.1f per grid)\n",
+                        secs(t0, t1), secs(t1, t2), secs(t2, t3), samples, samples / st.shade_seconds / 1e6,
+                        samples > 0 ? static_cast<double>(st.instructions) / samples : 0.0,
+                        st.grids ? static_cast<double>(st.instructions) / static_cast<double>(st.grids) : 0.0);
+            std::printf("  %llu NaN or infinite samples\n", static_cast<unsigned long long>(st.nonfinite_samples));
+        }
+        for (const std::string& w : st.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        if (!st.first_nonfinite.empty()) std::fprintf(stderr, "slrender: first NaN or infinity: %s\n", st.first_nonfinite.c_str());
+        if (st.nonfinite_samples > 0)
+            std::fprintf(stderr, "warning: %llu samples came out NaN or infinite and were shaded black%s\n",
+                         static_cast<unsigned long long>(st.nonfinite_samples),
+                         check_nan ? "" : " (--check-nan traces the first one to its shader line)");
+        std::fflush(stdout);
+        return 0;
+    };
+    if (!watch) return render_frame(nullptr);
+    int status = tools::watch(shader, [&](std::vector<std::string>& sources) { return render_frame(&sources); });
+    if (tools::interrupted())
+        tools::stop_for_interrupt("slrender", wrote ? "stopped watching; " + output + " holds the last good render"
+                                                    : "stopped watching; no image written");
+    return status;
 }

@@ -47,7 +47,8 @@ bool write_file_atomically(const std::string& path, const std::vector<uint8_t>& 
 }
 
 bool load_shader(const std::string& path, const std::vector<std::string>& includes, bc::Program& out,
-                 std::string& error) {
+                 std::string& error, std::vector<std::string>* files_read) {
+    if (files_read) files_read->clear();
     if (path.size() >= 4 && path.substr(path.size() - 4) == ".slo") {
         std::string bytes, why;
         if (!read_file(path, bytes, why)) {
@@ -64,6 +65,7 @@ bool load_shader(const std::string& path, const std::vector<std::string>& includ
     PreprocessOptions pp;
     pp.include_dirs = includes;
     bool ok = fe.run_file(path, pp) && fe.generate(out);
+    if (files_read) *files_read = fe.files_read();
     std::string report = fe.report();
     if (!report.empty()) std::fputs(report.c_str(), stderr);
     error.clear();
@@ -71,11 +73,12 @@ bool load_shader(const std::string& path, const std::vector<std::string>& includ
 }
 
 bool load_named_shader(const std::string& spec, const std::vector<std::string>& includes, bc::Program& out,
-                       std::string& error) {
+                       std::string& error, std::vector<std::string>* files_read) {
+    if (files_read) files_read->clear();
     std::error_code ec;
     if (std::filesystem::exists(spec, ec) || spec.find('/') != std::string::npos ||
         spec.find('.') != std::string::npos || !embedded_shader(spec))
-        return load_shader(spec, includes, out, error);
+        return load_shader(spec, includes, out, error, files_read);
     FrontEnd fe;
     bool ok = fe.run_text(spec + ".sl", embedded_shader(spec), {}) && fe.generate(out);
     if (!ok) error = fe.report();

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "runtime/render/render.h"
 
@@ -15,6 +16,9 @@ bool can_write(const std::string& path, std::string& error);
 /// (EXR, HDR, TIFF as float) stay linear. Written to a temporary file beside `path` and renamed, so
 /// a failed write never leaves a partial image.
 bool write_image(const std::string& path, const Image& image, std::string& error);
+
+/// Encodes the image as an 8-bit sRGB PNG in memory (slrender --serve's answers).
+bool encode_png(const Image& image, std::vector<unsigned char>& out, std::string& error);
 
 /// The texture and environment maps of texture() and environment(), read through OpenImageIO's
 /// texture system (plain images are mip-mapped when first read). For RenderOptions::textures.

@@ -57,6 +57,7 @@ struct View {
     Mat4 camera_from_world;  // RSL order
     Mat4 world_from_object;
     Mat4 camera_from_object;
+    Mat4 object_from_camera;  // its inverse, for normals (computed once, not per hit)
 };
 
 View make_view(const RenderOptions& o) {
@@ -81,12 +82,13 @@ View make_view(const RenderOptions& o) {
         v.world_from_object = Mat4(1.0f);
     }
     v.camera_from_object = rsl::mul(v.world_from_object, v.camera_from_world);
+    v.object_from_camera = rsl::inverse(v.camera_from_object);
     return v;
 }
 
 struct Hit {
     bool hit = false;
-    Vec3 P, N, dPdu, dPdv;  // camera space
+    Vec3 P, N, Ng, dPdu, dPdv;  // camera space (P and N as a displacement shader leaves them)
     float u = 0, v = 0;
 };
 
@@ -131,11 +133,69 @@ Hit intersect(const View& view, Object object, const Vec3& dir_world) {
     }
     h.hit = true;
     h.P = rsl::transform_point(view.camera_from_object, po);
-    h.N = rsl::normalize(rsl::transform_normal(view.camera_from_object, n_o));
+    h.N = h.Ng = rsl::normalize(rsl::transform_normal_by_inverse(view.object_from_camera, n_o));
     h.dPdu = rsl::transform_vector(view.camera_from_object, dpdu_o);
     h.dPdv = rsl::transform_vector(view.camera_from_object, dpdv_o);
     return h;
 }
+
+// The maps the shaders see: the host's files, plus the skybox as "raytrace". A file is looked up
+// along the direction as given (RSL shaders turn R into the map's space themselves, as shinymetal
+// does with vtransform("world", R)); "raytrace" takes current-space directions, like trace(), and
+// turns them to world space, so a reflection agrees with the sky drawn behind the object.
+class SceneMaps : public TextureSource {
+public:
+    SceneMaps(const TextureSource* files, std::string sky, const Mat4& camera_from_world, const Vec3& background)
+        : m_files(files), m_sky(std::move(sky)), m_background(background) {
+        // The inverse of a rotation is its transpose; directions ignore the translation row.
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) m_world_from_camera[i][j] = camera_from_world[j][i];
+    }
+
+    bool texture(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at, float* out,
+                 std::string& error) const override {
+        if (!m_files) return (error = "this renderer was given no texture reader", false);
+        return m_files->texture(file, o, channels, n, at, out, error);
+    }
+
+    bool info(std::string_view file, std::string_view name, TextureInfo& out) const override {
+        return m_files && m_files->info(file == "raytrace" ? std::string_view(m_sky) : file, name, out);
+    }
+
+    bool environment(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at,
+                     float* out, std::string& error) const override {
+        if (file != "raytrace") {
+            if (!m_files) return (error = "this renderer was given no texture reader", false);
+            return m_files->environment(file, o, channels, n, at, out, error);
+        }
+        if (m_sky.empty()) {
+            for (int k = 0; k < n; ++k)
+                for (int c = 0; c < channels; ++c)
+                    out[k * channels + c] = channels == 1 ? (m_background.x + m_background.y + m_background.z) / 3 : m_background[c];
+            return true;
+        }
+        std::vector<TextureLookup> world(at, at + n);
+        for (TextureLookup& l : world)
+            for (float* v : {l.R, l.dRdx, l.dRdy}) {
+                float r[3];
+                for (int j = 0; j < 3; ++j)
+                    r[j] = v[0] * m_world_from_camera[0][j] + v[1] * m_world_from_camera[1][j] + v[2] * m_world_from_camera[2][j];
+                std::copy(r, r + 3, v);
+            }
+        return m_files->environment(m_sky, o, channels, n, world.data(), out, error);
+    }
+
+    /// The sky along world-space directions (the background's lookups).
+    bool sky(int n, const TextureLookup* at, float* rgb, std::string& error) const {
+        return m_files->environment(m_sky, TextureOptions{}, 3, n, at, rgb, error);
+    }
+
+private:
+    const TextureSource* m_files;
+    std::string m_sky;
+    Vec3 m_background;
+    float m_world_from_camera[3][3] = {};
+};
 
 // Per-thread shading services: named spaces, and the lights of the grid being shaded.
 class Services : public ShadingServices {
@@ -146,6 +206,7 @@ public:
     bool u_wraps() const override { return m_u_wraps; }
     noise::Variant noise_variant() const override { return m_noise; }
     const Vm* surface_shader() const override { return m_surface; }
+    const Vm* displacement_shader() const override { return m_displacement; }
     const TextureSource* textures() const override { return m_textures; }
 
     // option("Format") is the full frame's width, height and pixel aspect ratio (1);
@@ -201,6 +262,7 @@ public:
     std::string m_light_error;
     noise::Variant m_noise = noise::Variant::Gradient;
     const Vm* m_surface = nullptr;
+    const Vm* m_displacement = nullptr;
     const TextureSource* m_textures = nullptr;
     float m_format[3] = {0, 0, 1};
     std::string m_object_name;
@@ -220,6 +282,7 @@ void set_triple(float* g, int lane, const Vec3& v) {
 
 struct Worker {
     std::unique_ptr<Vm> surface;
+    std::unique_ptr<Vm> displacement;
     std::vector<std::unique_ptr<Vm>> lights;
     std::vector<std::vector<float>> light_L;  // toward the light, per light
     Services surface_services;
@@ -357,6 +420,19 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
     const float scale = view.tan_half;
     const Vec3 bg(o.background[0], o.background[1], o.background[2]);
+    if (!o.environment.empty() && !o.textures) {
+        error = fmt::format("the environment map '{}' needs a texture reader (RenderOptions::textures)", o.environment);
+        return false;
+    }
+    const SceneMaps maps(o.textures, o.environment, view.camera_from_world, bg);
+    if (o.displacement && o.displacement->program.kind != bc::ShaderKind::Displacement) {
+        error = fmt::format("'{}' is a {} shader, not a displacement shader", o.displacement->program.str(o.displacement->program.name),
+                            bc::shader_kind_name(o.displacement->program.kind));
+        return false;
+    }
+    // How a ray's direction changes to the next pixel's, for the sky's filter footprint.
+    const Vec3 ray_dx = view.right * (2 * scale * (aspect >= 1 ? aspect : 1) / static_cast<float>(o.width));
+    const Vec3 ray_dy = view.up * (-2 * scale / (aspect >= 1 ? 1 : aspect) / static_cast<float>(o.height));
 
     std::atomic<int> next{0};
     int done = 0;  // guarded by error_mutex
@@ -367,7 +443,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     std::atomic<bool> nonfinite_noted{false};  // first_nonfinite is set: no thread looks again
     uint64_t printed = 0, print_dropped = 0;  // guarded by error_mutex
     std::vector<std::string> warnings;        // guarded by error_mutex
-    std::atomic<int64_t> surface_ns{0};  // RenderStats::surface_seconds
+    std::atomic<int64_t> surface_ns{0}, displacement_ns{0};  // RenderStats::surface_seconds, displacement_seconds
     auto t0 = std::chrono::steady_clock::now();
 
     auto work = [&]() {
@@ -375,7 +451,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
         std::string err;
         for (Services* s : {&w.surface_services, &w.light_services}) {
             s->m_noise = o.noise;
-            s->m_textures = o.textures;
+            s->m_textures = &maps;
             s->m_format[0] = static_cast<float>(o.width);
             s->m_format[1] = static_cast<float>(o.height);
             s->m_object_name = o.object == Object::Sphere ? "sphere" : "plane";
@@ -390,6 +466,17 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
             }
             w.surface->set_instruction_budget(o.instruction_budget);
             w.surface->set_check_nonfinite(o.check_nonfinite);
+        }
+        if (o.displacement) {
+            w.displacement = Vm::create(o.displacement->program, err, &w.surface_services);
+            if (!w.displacement || !apply_params(*w.displacement, *o.displacement, view.camera_from_object, err)) {
+                std::lock_guard<std::mutex> lock(error_mutex);
+                if (first_error.empty()) first_error = err;
+                return;
+            }
+            w.displacement->set_instruction_budget(o.instruction_budget);
+            w.displacement->set_check_nonfinite(o.check_nonfinite);
+            w.surface_services.m_displacement = w.light_services.m_displacement = w.displacement.get();
         }
         // A native surface reads its globals from these buffers instead of VM registers.
         std::vector<float> nbuf(24 * N, 0.0f);
@@ -417,6 +504,10 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
         }
         std::vector<Hit> hits(N);
         uint8_t mask[N];
+        std::vector<Vec3> behind(N, bg);                       // what each lane sees past the object
+        std::vector<TextureLookup> sky_at(N);
+        std::vector<int> sky_lanes;
+        std::vector<float> sky_rgb(3 * N);
         while (true) {
             int job = next++;
             if (job >= tiles || !first_error.empty()) return;
@@ -457,18 +548,29 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                         Vec3 dir = rsl::normalize(view.forward + view.right * cx + view.up * cy);
                         hits[static_cast<size_t>(lane)] = intersect(view, o.object, dir);
                         mask[lane] = hits[static_cast<size_t>(lane)].hit ? 1 : 0;
+                        if (!o.environment.empty()) {
+                            TextureLookup& l = sky_at[static_cast<size_t>(lane)];
+                            for (int c = 0; c < 3; ++c) {
+                                l.R[c] = dir[c];
+                                l.dRdx[c] = ray_dx[c];
+                                l.dRdy[c] = ray_dy[c];
+                            }
+                        }
                     }
+                if (!o.environment.empty()) {
+                    // The sky, for every lane: behind a miss, and behind a partly transparent hit.
+                    std::string sky_error;
+                    if (!maps.sky(lanes, sky_at.data(), sky_rgb.data(), sky_error)) {
+                        std::lock_guard<std::mutex> lock(error_mutex);
+                        if (first_error.empty()) first_error = fmt::format("environment map '{}': {}", o.environment, sky_error);
+                        return;
+                    }
+                    for (int l = 0; l < lanes; ++l)
+                        behind[static_cast<size_t>(l)] = Vec3(sky_rgb[3 * l], sky_rgb[3 * l + 1], sky_rgb[3 * l + 2]);
+                }
                 bool any = false;
                 for (int l = 0; l < lanes; ++l) any |= mask[l] != 0;
                 if (any) {
-                    auto fill3 = [&](const char* name, auto get) {
-                        if (float* g = slot(name))
-                            for (int l = 0; l < lanes; ++l) set_triple(g, l, get(hits[static_cast<size_t>(l)]));
-                    };
-                    auto fill1 = [&](const char* name, auto get) {
-                        if (float* g = slot(name))
-                            for (int l = 0; l < lanes; ++l) g[l] = get(l);
-                    };
                     // du, dv: the parametric step to the neighbouring pixel's sample (one-sided
                     // at the grid's edge and the silhouette).
                     auto step = [&](int l, bool along_u) {
@@ -482,9 +584,19 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                         if (along_u && d > 0.5f) d = 1 - d;  // across the sphere's seam
                         return d;
                     };
+                    // The surface's globals (and first a displacement's, through its own slots).
+                    auto bind = [&](auto&& slot_of) {
+                        auto fill3 = [&](const char* name, auto get) {
+                            if (float* g = slot_of(name))
+                                for (int l = 0; l < lanes; ++l) set_triple(g, l, get(hits[static_cast<size_t>(l)]));
+                        };
+                        auto fill1 = [&](const char* name, auto get) {
+                            if (float* g = slot_of(name))
+                                for (int l = 0; l < lanes; ++l) g[l] = get(l);
+                        };
                     fill3("P", [](const Hit& h) { return h.P; });
                     fill3("N", [](const Hit& h) { return h.N; });
-                    fill3("Ng", [](const Hit& h) { return h.N; });
+                    fill3("Ng", [](const Hit& h) { return h.Ng; });
                     fill3("I", [](const Hit& h) { return h.P; });
                     fill3("dPdu", [](const Hit& h) { return h.dPdu; });
                     fill3("dPdv", [](const Hit& h) { return h.dPdv; });
@@ -498,8 +610,30 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                     fill1("t", [&](int l) { return hits[static_cast<size_t>(l)].v; });
                     fill1("du", [&](int l) { return step(l, true); });
                     fill1("dv", [&](int l) { return step(l, false); });
-                    if (float* e = slot("E")) e[0] = e[1] = e[2] = 0.0f;
-                    if (float* n = slot("ncomps")) n[0] = 3.0f;
+                    if (float* e = slot_of("E")) e[0] = e[1] = e[2] = 0.0f;
+                    if (float* n = slot_of("ncomps")) n[0] = 3.0f;
+                    };
+                    if (w.displacement) {
+                        Vm& dv = *w.displacement;
+                        bind([&](std::string_view name) { return dv.global(name); });
+                        auto start = thread_cpu_time();
+                        if (!dv.run(tw, th, err, mask, static_cast<uint32_t>(tile * o.spp + sample))) {
+                            std::lock_guard<std::mutex> lock(error_mutex);
+                            if (first_error.empty()) first_error = err;
+                            return;
+                        }
+                        displacement_ns += (thread_cpu_time() - start).count();
+                        // What the displacement left in P and N is the surface's P and N.
+                        const float* P = dv.global("P");
+                        const float* Nn = dv.global("N");
+                        for (int l = 0; l < lanes; ++l) {
+                            if (!mask[l]) continue;
+                            Hit& h = hits[static_cast<size_t>(l)];
+                            if (P) h.P = Vec3(P[l], P[l + N], P[l + 2 * N]);
+                            if (Nn) h.N = Vec3(Nn[l], Nn[l + N], Nn[l + 2 * N]);
+                        }
+                    }
+                    bind(slot);
                     // Lights run for this grid only if the surface asks for light.
                     w.surface_services.begin_grid();
                     // Time in the surface shader, less the light shaders it runs (the same VMs
@@ -515,7 +649,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                             lfill3("Ps", [](const Hit& h) { return h.P; });
                             lfill3("P", [](const Hit& h) { return h.P; });
                             lfill3("N", [](const Hit& h) { return h.N; });
-                            lfill3("Ng", [](const Hit& h) { return h.N; });
+                            lfill3("Ng", [](const Hit& h) { return h.Ng; });
                             lfill3("L", [](const Hit&) { return Vec3(0.0f); });
                             lfill3("Cl", [](const Hit&) { return Vec3(0.0f); });
                             lfill3("Ol", [](const Hit&) { return Vec3(0.0f); });
@@ -608,17 +742,19 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                                                           f->where, f->instruction, f->values);
                         }
                     };
+                    if (w.displacement) report(*w.displacement);
                     if (w.surface) report(*w.surface);
                     for (const auto& lv : w.lights) report(*lv);
                 }
                 const float* ci = any ? slot("Ci") : nullptr;
                 const float* oi = any ? slot("Oi") : nullptr;
                 for (int l = 0; l < lanes; ++l) {
-                    Vec3 c = bg;
+                    const Vec3& back = behind[static_cast<size_t>(l)];
+                    Vec3 c = back;
                     if (mask[l]) {
                         Vec3 col = ci ? Vec3(ci[l], ci[l + N], ci[l + 2 * N]) : Vec3(0.0f);
                         Vec3 op = oi ? Vec3(oi[l], oi[l + N], oi[l + 2 * N]) : Vec3(1.0f);
-                        c = col + (Vec3(1.0f) - op) * bg;
+                        c = col + (Vec3(1.0f) - op) * back;
                         ++samples;
                         if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) {
                             c = Vec3(0.0f);  // counted and reported, never carried into the image
@@ -683,6 +819,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     stats.instructions = instructions;
     stats.grids = grids;
     stats.surface_seconds = static_cast<double>(surface_ns.load()) * 1e-9;
+    stats.displacement_seconds = static_cast<double>(displacement_ns.load()) * 1e-9;
     stats.nonfinite_samples = nonfinite;
     stats.print_dropped = print_dropped;
     stats.warnings = warnings;

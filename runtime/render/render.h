@@ -51,6 +51,15 @@ struct RenderOptions {
     /// Texture and environment maps for texture() and environment() (image_io.h's
     /// make_texture_source() reads them with OpenImageIO); null: lookups give their fill value.
     const TextureSource* textures = nullptr;
+    /// A skybox: an environment map (read through `textures`) drawn behind the object, indexed by
+    /// world-space direction. Shaders see it as the map "raytrace" (environment("raytrace", R)
+    /// and trace()): with one convex object, a reflected ray can only reach the sky. Empty: the
+    /// background colour, which "raytrace" then returns.
+    std::string environment;
+    /// A displacement shader run on each grid before the surface: the P and N it leaves are what
+    /// the surface and the lights see. Rays still hit the undisplaced object, so on this renderer
+    /// displacement acts as bump mapping (the silhouette does not move).
+    const ShaderInstance* displacement = nullptr;
     /// The most memory the image may take (colour and AOVs, in bytes); 0: half the machine's.
     uint64_t max_image_bytes = 0;
     /// Where the shaders' printf output goes, grid by grid (null: standard output). At most
@@ -83,6 +92,8 @@ struct RenderStats {
     std::vector<std::string> warnings;
     /// printf output beyond RenderOptions::print_limit, in bytes, not passed on.
     uint64_t print_dropped = 0;
+    /// CPU time inside the displacement shader, summed over the threads.
+    double displacement_seconds = 0;
     /// Samples whose colour came out NaN or infinite (they are shaded black instead).
     uint64_t nonfinite_samples = 0;
     /// With RenderOptions::check_nonfinite: the first instruction that wrote a NaN or an infinity

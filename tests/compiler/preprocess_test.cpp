@@ -8,6 +8,7 @@
 #include <string>
 
 #include "compiler/diagnostics.h"
+#include "compiler/frontend.h"
 #include "compiler/preprocess.h"
 #include "compiler/token.h"
 
@@ -666,6 +667,31 @@ TEST(Preprocess, IncludeRelativeToTheIncludingFile) {
     auto r = pp_file(main);
     EXPECT_EQ(r->text(), "a_begin sub_b a_end main_end");
     EXPECT_EQ(r->diags.error_count(), 0u) << r->rendered();
+}
+
+// What a watcher (slrender --watch) polls: every file read from disk, once each, the main one first;
+// not the -D text, and still the files read so far when a later #include fails.
+TEST(Preprocess, TheFrontEndListsTheFilesItRead) {
+    TempDir dir;
+    dir.write("a.h", "#ifndef A_H\n#define A_H\n#include \"b.h\"\n#endif\n");
+    dir.write("b.h", "#define B 1\n");
+    auto main = dir.write("main.sl", "#include \"a.h\"\n#include \"a.h\"\nsurface s() { Ci = B; }\n");
+    PreprocessOptions opts;
+    opts.defines.push_back({"X", "2"});
+    FrontEnd fe;
+    ASSERT_TRUE(fe.run_file(main.string(), opts)) << fe.report();
+    std::vector<std::string> expect{main.string(), (dir.root / "a.h").string(), (dir.root / "b.h").string()};
+    EXPECT_EQ(fe.files_read(), expect);
+
+    auto broken = dir.write("broken.sl", "#include \"b.h\"\n#include \"gone.h\"\nsurface s() {}\n");
+    FrontEnd failed;
+    EXPECT_FALSE(failed.run_file(broken.string(), {}));
+    expect = {broken.string(), (dir.root / "b.h").string()};
+    EXPECT_EQ(failed.files_read(), expect);
+
+    FrontEnd text;
+    ASSERT_TRUE(text.run_text("memory.sl", "surface s() {}\n", {})) << text.report();
+    EXPECT_TRUE(text.files_read().empty());
 }
 
 TEST(Preprocess, IncludeThroughIncludeDirs) {

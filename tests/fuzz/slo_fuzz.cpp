@@ -38,10 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!bc::deserialize(bytes.data(), bytes.size(), again, error)) fail("a re-encoded program does not load", error);
     if (bc::serialize(again) != bytes) fail("re-encoding is not stable", "");
     std::string listing = bc::disassemble(program, [](const std::string&, uint32_t) { return std::string("// line"); });
-    // The verifier bounds floats per lane (Limits::kMaxFloatsPerLane), so one VM may still need up
-    // to 4 GiB of registers (regressions/slo_fuzz/vm-arena-1.5gib, 2 KB, needs 1.5 GiB). Until
-    // it bounds the VM's whole storage, programs that large are loaded but not run, which keeps
-    // the fuzzer inside its memory limit.
+    // The verifier bounds one VM's registers (Limits::kMaxVmBytes, 256 MiB); zeroing that much for
+    // every input would starve the search, so programs above 64 MiB are loaded but not run.
     uint64_t floats = 0;
     for (const bc::Register& r : program.regs)
         floats += static_cast<uint64_t>(bc::components(r.kind)) * r.length * (r.varying ? kGridSize : 1);

@@ -90,3 +90,69 @@ TEST(Golden, StandardLightsOnMatte) {
         EXPECT_EQ(cmp.nfail, 0u) << "max difference " << cmp.maxerror << " at " << cmp.maxx << "," << cmp.maxy;
     }
 }
+
+TEST(Golden, DisplacementSkyboxAndProjections) {
+    // What docs/mapping.md shows, small: brick under brickbump on both objects (the default rig),
+    // the three sphere parametrisations of `projected`, and shinymetal reflecting the committed
+    // sky as a skybox, smooth and under the classic bumpy displacement.
+    render::ShaderInstance ambient = compile("ambientlight"), key = compile("distantlight");
+    ambient.params = {{"intensity", {0.2f}}};
+    key.params = {{"from", {-1, 1.5f, -2}}, {"to", {0, 0, 0}}};
+    std::vector<render::ShaderInstance> lights{ambient, key};
+    const std::string sky = std::string(MORTAR_SOURCE_DIR) + "/tests/render/golden/maps/sky.exr";
+    auto textures = render::make_texture_source();
+    render::ShaderInstance brickbump = compile("brickbump"), bumpy;
+    {
+        FrontEnd fe;
+        ASSERT_TRUE(fe.run_file(std::string(MORTAR_SOURCE_DIR) + "/shaders/classic/bumpy.sl", {}) && fe.generate(bumpy.program))
+            << fe.report();
+        bumpy.params = {{"Km", {0.03f}}};
+    }
+    struct Scene {
+        std::string golden, shader;
+        render::Object object;
+        const render::ShaderInstance* displacement;
+        std::string projection;
+        bool skybox;
+    } scenes[] = {
+        {"brickbump_plane", "brick", render::Object::Plane, &brickbump, "", false},
+        {"brickbump_sphere", "brick", render::Object::Sphere, &brickbump, "", false},
+        {"projected_planar", "projected", render::Object::Sphere, nullptr, "planar", false},
+        {"projected_spherical", "projected", render::Object::Sphere, nullptr, "spherical", false},
+        {"projected_cylindrical", "projected", render::Object::Sphere, nullptr, "cylindrical", false},
+        {"skybox_shinymetal", "shinymetal", render::Object::Sphere, nullptr, "", true},
+        {"skybox_bumpy", "shinymetal", render::Object::Sphere, &bumpy, "", true},
+    };
+    test::TempDir dir;
+    for (const Scene& scene : scenes) {
+        SCOPED_TRACE(scene.golden);
+        render::ShaderInstance s = compile(scene.shader);
+        render::RenderOptions opt;
+        opt.width = opt.height = 64;
+        opt.spp = 4;
+        opt.object = scene.object;
+        opt.textures = textures.get();
+        opt.displacement = scene.displacement;
+        if (!scene.projection.empty()) {
+            s.string_params = {{"projection", scene.projection}};
+            const float cam[3] = {1.2f, 2.0f, -3.9f};
+            std::copy(cam, cam + 3, opt.camera.position);
+        }
+        if (scene.skybox) {
+            s.string_params = {{"texturename", sky}};
+            opt.environment = sky;
+            opt.camera.position[1] = 0.8f;
+        }
+        render::Image img;
+        render::RenderStats stats;
+        std::string err;
+        ASSERT_TRUE(render::render(s, lights, opt, img, stats, err)) << err;
+        EXPECT_TRUE(stats.warnings.empty()) << stats.warnings.front();
+        std::string mine = dir.file(scene.golden + ".png");
+        ASSERT_TRUE(render::write_image(mine, img, err)) << err;
+        OIIO::ImageBuf a(mine), b(std::string(MORTAR_SOURCE_DIR) + "/tests/render/golden/" + scene.golden + ".png");
+        auto cmp = OIIO::ImageBufAlgo::compare(a, b, 2.0f / 255.0f, 2.0f / 255.0f);
+        EXPECT_FALSE(cmp.error) << a.geterror() << b.geterror();
+        EXPECT_EQ(cmp.nfail, 0u) << "max difference " << cmp.maxerror << " at " << cmp.maxx << "," << cmp.maxy;
+    }
+}

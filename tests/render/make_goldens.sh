@@ -19,3 +19,16 @@ build/bin/slrender matte --res 64 64 --spp 4 --light distantlight:from=1,1,-1,to
 build/bin/slrender matte --res 64 64 --spp 4 --light pointlight:from=-1.5,1.5,-2.5,intensity=8 -o tests/render/golden/matte_pointlight.png
 build/bin/slrender matte --res 64 64 --spp 4 --light spotlight:from=0,2,-3,to=0,0,0,intensity=12,coneangle=0.3 \
     -o tests/render/golden/matte_spotlight.png
+# displacement, the skybox and the sphere's parametrisations (docs/mapping.md)
+for object in plane sphere; do
+    build/bin/slrender brick --displacement brickbump --object "$object" --res 64 64 --spp 4 \
+        -o "tests/render/golden/brickbump_${object}.png"
+done
+for projection in planar spherical cylindrical; do
+    build/bin/slrender projected --param "projection=\"$projection\"" --camera 1.2 2 -3.9 --res 64 64 --spp 4 \
+        -o "tests/render/golden/projected_${projection}.png"
+done
+build/bin/slrender shinymetal --environment "$maps/sky.exr" --param "texturename=\"$maps/sky.exr\"" --camera 0 0.8 -4.7 \
+    --res 64 64 --spp 4 -o tests/render/golden/skybox_shinymetal.png
+build/bin/slrender shinymetal --displacement shaders/classic/bumpy.sl:Km=0.03 --environment "$maps/sky.exr" \
+    --param "texturename=\"$maps/sky.exr\"" --camera 0 0.8 -4.7 --res 64 64 --spp 4 -o tests/render/golden/skybox_bumpy.png

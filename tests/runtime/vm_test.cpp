@@ -334,6 +334,71 @@ TEST(Slo, TheVerifierChecksJumpsAndRegisters) {
     }
 }
 
+// The host writes a grid's globals straight into their registers, so a .slo that binds P to a
+// float, du to a matrix or an unknown name must be refused before anything runs.
+TEST(Slo, TheVerifierChecksEachGlobalAgainstItsDeclaredTypeAndDetail) {
+    bc::Program p = compile(surface("Ci = color(du, dv, 0) + color(P) + xcomp(E);"));
+    auto index_of = [&](const char* name) {
+        for (size_t i = 0; i < p.globals.size(); ++i)
+            if (p.str(p.globals[i].name) == name) return i;
+        ADD_FAILURE() << name << " is not bound";
+        return size_t{0};
+    };
+    auto register_where = [&](bc::RegKind kind, bool varying, uint32_t length) {
+        for (uint32_t r = 0; r < p.regs.size(); ++r)
+            if (p.regs[r].kind == kind && p.regs[r].varying == varying && p.regs[r].length == length) return r;
+        p.regs.push_back(bc::Register{kind, varying, length});
+        return static_cast<uint32_t>(p.regs.size() - 1);
+    };
+    std::string err;
+    ASSERT_TRUE(bc::verify(p, err)) << err;
+    struct Case {
+        const char* global;
+        bc::RegKind kind;
+        bool varying;
+        uint32_t length;
+        const char* message;
+    } cases[] = {
+        {"P", bc::RegKind::Float, true, 1, "'P' is in a float register, not a triple"},
+        {"du", bc::RegKind::Matrix, true, 1, "'du' is in a matrix register, not a float"},
+        {"P", bc::RegKind::Triple, true, 4, "'P' is in a triple register array, not a triple"},
+        {"P", bc::RegKind::Triple, false, 1, "'P' is varying but its register is uniform"},
+        {"E", bc::RegKind::Triple, true, 1, "'E' is uniform but its register is varying"},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.message);
+        bc::Program saved = p;
+        uint32_t r = register_where(c.kind, c.varying, c.length);
+        p.globals[index_of(c.global)].reg = r;
+        EXPECT_FALSE(bc::verify(p, err));
+        EXPECT_NE(err.find(c.message), std::string::npos) << err;
+        p = saved;
+    }
+    bc::Program bad = p;
+    bad.strings.push_back("Pw");
+    bad.globals[index_of("P")].name = static_cast<uint32_t>(bad.strings.size() - 1);
+    EXPECT_FALSE(bc::verify(bad, err));
+    EXPECT_NE(err.find("'Pw' is not a predefined variable"), std::string::npos) << err;
+    bad = p;
+    bad.globals.push_back(bad.globals[index_of("du")]);
+    EXPECT_FALSE(bc::verify(bad, err));
+    EXPECT_NE(err.find("'du' is listed twice"), std::string::npos) << err;
+}
+
+// One VM's registers are bounded in total, varying ones counted for every point of a grid.
+TEST(Slo, TheVerifierBoundsTheRegisterMemoryOfOneVm) {
+    bc::Program p = compile(surface("Ci = u;"));
+    std::string err;
+    // 2^16 varying floats per point are 2^16 * 256 lanes * 4 bytes = 64 MiB: allowed.
+    p.regs.push_back(bc::Register{bc::RegKind::Float, true, 1u << 16});
+    EXPECT_TRUE(bc::verify(p, err)) << err;
+    // Four more such arrays make 320 MiB, over the 256 MiB bound, though each is within the
+    // per-point float limit.
+    for (int i = 0; i < 4; ++i) p.regs.push_back(bc::Register{bc::RegKind::Float, true, 1u << 16});
+    EXPECT_FALSE(bc::verify(p, err));
+    EXPECT_NE(err.find("more than 256 MiB"), std::string::npos) << err;
+}
+
 TEST(Vm, EveryShippedShaderCompilesVerifiesAndRuns) {
     size_t count = 0;
     for (const auto& entry : std::filesystem::directory_iterator(kSource + "/shaders")) {

@@ -1,0 +1,633 @@
+// The live preview behind slrender --serve: routes, request checking, compile and render, answers.
+#include "tools/serve.h"
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <regex>
+#include <thread>
+
+#include <fmt/format.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "compiler/frontend.h"
+#include "compiler/preprocess.h"
+#include "runtime/render/image_io.h"
+#include "runtime/render/render.h"
+#include "runtime/vm.h"
+#include "tools/embedded_shaders.h"
+#include "tools/interrupt.h"
+#include "tools/serve_assets.h"
+#include "tools/tool_util.h"
+
+namespace mortar::tools {
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+constexpr uint64_t kDefaultsBudget = 200'000;  // instructions, for computing the defaults
+
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+// Diagnostics may quote bytes of the user's source that are not UTF-8: never let that throw.
+std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+std::string base64(const std::vector<unsigned char>& in) {
+    static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((in.size() + 2) / 3 * 4);
+    for (size_t i = 0; i < in.size(); i += 3) {
+        uint32_t n = static_cast<uint32_t>(in[i]) << 16;
+        if (i + 1 < in.size()) n |= static_cast<uint32_t>(in[i + 1]) << 8;
+        if (i + 2 < in.size()) n |= in[i + 2];
+        out += kDigits[(n >> 18) & 63];
+        out += kDigits[(n >> 12) & 63];
+        out += i + 1 < in.size() ? kDigits[(n >> 6) & 63] : '=';
+        out += i + 2 < in.size() ? kDigits[n & 63] : '=';
+    }
+    return out;
+}
+
+const char* severity_name(Severity s) {
+    return s == Severity::Error ? "error" : s == Severity::Warning ? "warning" : "note";
+}
+
+// A shader's compile, kept while the source stays the same (slider moves only re-render).
+struct Compiled {
+    std::string source;
+    bool ok = false;
+    bc::Program program;
+    json diagnostics = json::array();
+    json params = json::array();
+};
+
+json diagnostic_json(const SourceManager& sm, Severity severity, SourceLoc loc, const std::string& message) {
+    SourceLoc u = sm.user_loc(loc);
+    json d = {{"severity", severity_name(severity)}, {"message", message}, {"line", u.valid() ? u.line : 0},
+              {"column", u.valid() ? u.column : 0}, {"file", u.valid() ? sm.file(u.file).path : ""}};
+    return d;
+}
+
+// What the page needs to draw a parameter's control: the type, the default, and a control with
+// its range chosen from the default.
+json param_json(const bc::Program& prog, const bc::Param& p, Vm* vm) {
+    const bc::Register& reg = prog.regs[p.reg];
+    json j = {{"name", prog.str(p.name)}, {"type", bc::param_type_name(p.type)}, {"output", p.output},
+              {"varying", p.varying}, {"length", reg.length}};
+    int comps = bc::components(reg.kind);
+    json def = nullptr;
+    if (vm && reg.kind == bc::RegKind::String) {
+        def = vm->reg_string(p.reg);
+    } else if (vm) {
+        const float* d = vm->reg_data(p.reg);
+        std::vector<float> values;
+        for (uint32_t e = 0; e < reg.length; ++e)
+            for (int c = 0; c < comps; ++c) {
+                size_t at = (e * static_cast<size_t>(comps) + static_cast<size_t>(c)) * (reg.varying ? kGridSize : 1);
+                values.push_back(std::isfinite(d[at]) ? d[at] : 0.0f);
+            }
+        def = values.size() == 1 ? json(values[0]) : json(values);
+    }
+    j["default"] = def;
+    std::string control = "none";
+    if (reg.length == 1 && !def.is_null()) {
+        if (p.type == 'f') {
+            float d = def.get<float>();
+            if (d == 0.0f || d == 1.0f) {
+                control = "checkbox";
+            } else {
+                control = "slider";
+            }
+            // A range that holds the default well inside it: [0, 1] for small positive values,
+            // four times the default for larger ones, symmetric around zero for negative ones.
+            double span = std::fabs(d) <= 1.0f ? 1.0 : 4.0 * std::fabs(static_cast<double>(d));
+            j["min"] = d >= 0 ? 0.0 : -span;
+            j["max"] = span;
+            j["step"] = span / 200.0;
+        } else if (p.type == 'c') {
+            control = "color";
+        } else if (p.type == 'p' || p.type == 'v' || p.type == 'n') {
+            control = "triple";
+        } else if (p.type == 's') {
+            control = "text";
+        }
+    }
+    j["control"] = control;
+    return j;
+}
+
+Compiled compile(const std::string& file, const std::string& source, const std::vector<std::string>& includes) {
+    Compiled c;
+    c.source = source;
+    FrontEnd fe;
+    PreprocessOptions pp;
+    pp.include_dirs = includes;
+    c.ok = fe.run_text(file, source, pp) && fe.generate(c.program);
+    for (const Diagnostic& d : fe.diags.all()) {
+        json j = diagnostic_json(fe.sources, d.severity, d.loc, d.message);
+        json notes = json::array();
+        for (const Note& n : d.notes) notes.push_back(diagnostic_json(fe.sources, Severity::Note, n.loc, n.message));
+        j["notes"] = notes;
+        c.diagnostics.push_back(j);
+    }
+    if (c.ok && c.program.kind != bc::ShaderKind::Surface) {
+        c.ok = false;
+        c.diagnostics.push_back({{"severity", "error"}, {"line", 0}, {"column", 0}, {"file", file},
+                                 {"notes", json::array()},
+                                 {"message", fmt::format("the preview renders surface shaders; this is a {} shader",
+                                                         bc::shader_kind_name(c.program.kind))}});
+    }
+    if (!c.ok) return c;
+    // Defaults may be expressions: run the program's default code once on one point. The body is
+    // cut off (it may assign a parameter, whose control would then show the body's value); the
+    // small budget covers the whole program when the cut does not verify.
+    bc::Program defaults = c.program;
+    uint32_t end = 0;
+    for (const bc::Param& p : defaults.params) end = std::max(end, p.default_end);
+    defaults.code.resize(std::min(static_cast<size_t>(end), defaults.code.size()));
+    defaults.code.push_back(bc::Instr{});  // END
+    defaults.lines.erase(std::remove_if(defaults.lines.begin(), defaults.lines.end(),
+                                        [&](const bc::LineEntry& l) { return l.pc >= defaults.code.size(); }),
+                         defaults.lines.end());
+    std::string why;
+    if (!bc::verify(defaults, why)) defaults = c.program;
+    auto vm = Vm::create(defaults, why);
+    if (vm) {
+        vm->set_instruction_budget(kDefaultsBudget);
+        vm->run(1, 1, why);
+    }
+    for (const bc::Param& p : c.program.params) c.params.push_back(param_json(c.program, p, vm.get()));
+    return c;
+}
+
+// A render request after checking; `error` says what was wrong with it (a 400).
+struct Request {
+    std::string source;
+    json params = json::object();
+    render::Object object = render::Object::Sphere;
+    int width = 256, height = 256, spp = 1;
+};
+
+bool int_field(const json& body, const char* name, int lo, int hi, int& out, std::string& error) {
+    if (!body.contains(name)) return true;
+    const json& v = body[name];
+    // nlohmann keeps non-negative integers as unsigned and negative ones as signed: is_number_integer
+    // holds for both, and an unsigned one beyond int64_t is out of range anyway.
+    bool in_range = v.is_number_integer() &&
+                    (v.is_number_unsigned() ? v.get<uint64_t>() <= static_cast<uint64_t>(hi) && v.get<uint64_t>() >= static_cast<uint64_t>(lo)
+                                            : v.get<int64_t>() >= lo && v.get<int64_t>() <= hi);
+    if (!v.is_number_integer()) {
+        error = fmt::format("'{}' must be an integer", name);
+        return false;
+    }
+    if (!in_range) {
+        error = fmt::format("'{}' must be between {} and {} (got {})", name, lo, hi, v.dump());
+        return false;
+    }
+    out = static_cast<int>(v.get<int64_t>());
+    return true;
+}
+
+bool parse_request(const std::string& body, Request& r, std::string& error) {
+    json j = json::parse(body, nullptr, false);
+    if (j.is_discarded()) {
+        error = "the body is not valid JSON";
+        return false;
+    }
+    if (!j.is_object()) {
+        error = "the body must be a JSON object";
+        return false;
+    }
+    if (!j.contains("source") || !j["source"].is_string()) {
+        error = "'source' (the shader's text) must be a string";
+        return false;
+    }
+    r.source = j["source"].get<std::string>();
+    if (j.contains("params")) {
+        const json& p = j["params"];
+        if (!p.is_object()) {
+            error = "'params' must be an object of NAME: VALUE";
+            return false;
+        }
+        if (p.size() > ServeLimits::kMaxParams) {
+            error = fmt::format("'params' has {} entries; at most {}", p.size(), ServeLimits::kMaxParams);
+            return false;
+        }
+        for (const auto& [name, v] : p.items()) {
+            bool ok = v.is_number() || v.is_boolean() || v.is_string();
+            if (v.is_array()) {
+                ok = v.size() <= ServeLimits::kMaxParamValues;
+                for (const json& x : v) ok = ok && x.is_number();
+            }
+            if (!ok) {
+                error = fmt::format("parameter '{}': expected a number, a list of at most {} numbers or a string", name,
+                                    ServeLimits::kMaxParamValues);
+                return false;
+            }
+        }
+        r.params = p;
+    }
+    if (j.contains("object")) {
+        const json& o = j["object"];
+        if (o == "plane") r.object = render::Object::Plane;
+        else if (o == "sphere") r.object = render::Object::Sphere;
+        else {
+            error = "'object' must be \"plane\" or \"sphere\"";
+            return false;
+        }
+    }
+    return int_field(j, "width", ServeLimits::kMinSide, ServeLimits::kMaxSide, r.width, error) &&
+           int_field(j, "height", ServeLimits::kMinSide, ServeLimits::kMaxSide, r.height, error) &&
+           int_field(j, "spp", 1, ServeLimits::kMaxSpp, r.spp, error);
+}
+
+// The page's parameter values onto the shader. A value that no longer fits (the edit renamed the
+// parameter or changed its type) is skipped with a warning: the page's controls lag one compile.
+void apply_values(const json& values, render::ShaderInstance& s, json& warnings) {
+    for (const auto& [name, v] : values.items()) {
+        const bc::Param* param = nullptr;
+        for (const bc::Param& p : s.program.params)
+            if (s.program.str(p.name) == name) param = &p;
+        if (!param) {
+            warnings.push_back(fmt::format("the shader has no parameter '{}'; its value was not used", name));
+            continue;
+        }
+        const bc::Register& reg = s.program.regs[param->reg];
+        if (param->type == 's') {
+            if (v.is_string()) s.string_params.emplace_back(name, v.get<std::string>());
+            else warnings.push_back(fmt::format("parameter '{}' is a string; its value was not used", name));
+            continue;
+        }
+        std::vector<float> numbers;
+        bool finite = true;
+        auto add = [&](const json& x) {
+            double d = x.is_boolean() ? (x.get<bool>() ? 1.0 : 0.0) : x.is_number() ? x.get<double>() : NAN;
+            finite = finite && std::isfinite(d) && std::fabs(d) <= 3.4e38;
+            numbers.push_back(static_cast<float>(d));
+        };
+        if (v.is_array()) for (const json& x : v) add(x);
+        else if (!v.is_string()) add(v);
+        size_t want = static_cast<size_t>(bc::components(reg.kind)) * reg.length;
+        if (numbers.size() == 1 && want == 3 && reg.length == 1) numbers.assign(3, numbers[0]);
+        if (!finite || numbers.size() != want) {
+            warnings.push_back(fmt::format("parameter '{}' is a {}{} ({} number{}); its value was not used", name,
+                                           bc::param_type_name(param->type),
+                                           reg.length > 1 ? fmt::format("[{}]", reg.length) : "", want,
+                                           want == 1 ? "" : "s"));
+            continue;
+        }
+        s.params.emplace_back(name, std::move(numbers));
+    }
+}
+
+// One render at a time: a new request cancels the one running (its page has moved on) and waits
+// for it to stop, which takes at most one grid per thread.
+class Preview {
+public:
+    Preview(std::string file, std::vector<std::string> includes, int threads)
+        : m_file(std::move(file)), m_includes(std::move(includes)), m_threads(threads),
+          m_textures(render::make_texture_source()) {}
+
+    bool load_lights(std::string& error) {
+        // slrender's default rig: an ambient light and a distant light from the upper left.
+        const char* rig[][3] = {{"ambientlight", "intensity=0.2", nullptr},
+                                {"distantlight", "from=-1,1.5,-2", "to=0,0,0"}};
+        for (const auto& spec : rig) {
+            render::ShaderInstance l;
+            if (!load_named_shader(spec[0], {}, l.program, error)) return false;
+            for (int k = 1; k < 3 && spec[k]; ++k) {
+                ParamValue v;
+                if (!parse_param(l.program, spec[k], v, error)) return false;
+                l.params.emplace_back(v.name, v.numbers);
+            }
+            m_lights.push_back(std::move(l));
+        }
+        return true;
+    }
+
+    /// Cancels whatever runs (the server is stopping).
+    void cancel_all() {
+        std::lock_guard<std::mutex> lock(m_latest_mutex);
+        m_stopping = true;
+        if (m_latest) m_latest->store(true);
+    }
+
+    json run(const Request& req) {
+        auto t0 = Clock::now();
+        auto mine = std::make_shared<std::atomic<bool>>(false);
+        {
+            std::lock_guard<std::mutex> lock(m_latest_mutex);
+            if (m_latest) m_latest->store(true);
+            m_latest = mine;
+            if (m_stopping) mine->store(true);
+        }
+        std::lock_guard<std::mutex> run_lock(m_run_mutex);
+        json out = {{"ok", false}, {"cancelled", false}, {"file", m_file}, {"warnings", json::array()},
+                    {"output", ""}, {"width", req.width}, {"height", req.height}, {"spp", req.spp}};
+        if (mine->load()) return cancelled(out);
+        auto tc = Clock::now();
+        bool cached = m_compiled && m_compiled->source == req.source;
+        if (!cached) m_compiled = std::make_shared<Compiled>(compile(m_file, req.source, m_includes));
+        out["compile_cached"] = cached;
+        const Compiled& c = *m_compiled;
+        out["diagnostics"] = c.diagnostics;
+        out["params"] = c.params;
+        out["compile_ms"] = ms_since(tc);
+        out["compiled"] = c.ok;
+        if (!c.ok) {
+            out["error"] = "the shader does not compile";
+            out["ms"] = ms_since(t0);
+            return out;
+        }
+        if (mine->load()) return cancelled(out);
+
+        render::ShaderInstance surface;
+        surface.program = c.program;
+        apply_values(req.params, surface, out["warnings"]);
+        render::RenderOptions opt;
+        opt.width = req.width;
+        opt.height = req.height;
+        opt.spp = req.spp;
+        opt.object = req.object;
+        opt.threads = m_threads;
+        opt.textures = m_textures.get();
+        opt.instruction_budget = ServeLimits::kInstructionBudget;
+        std::mutex print_mutex;
+        std::string printed;
+        opt.print = [&](std::string_view text) {
+            std::lock_guard<std::mutex> lock(print_mutex);
+            printed.append(text.substr(0, ServeLimits::kMaxPrintBytes - std::min(printed.size(), ServeLimits::kMaxPrintBytes)));
+        };
+        opt.print_limit = ServeLimits::kMaxPrintBytes;
+        // The time limit rides on the progress callback (after each tile, on worker threads).
+        std::atomic<bool> timed_out{false};
+        auto tr = Clock::now();
+        opt.progress = [&, mine_flag = mine.get()](int, int) {
+            if (ms_since(tr) > ServeLimits::kTimeLimitSeconds * 1000.0) {
+                timed_out.store(true);
+                mine_flag->store(true);
+            }
+        };
+        opt.cancel = mine.get();
+        render::Image image;
+        render::RenderStats stats;
+        std::string error;
+        bool ok = render::render(surface, m_lights, opt, image, stats, error);
+        out["render_ms"] = ms_since(tr);
+        out["output"] = printed;
+        for (const std::string& w : stats.warnings) out["warnings"].push_back(w);
+        if (stats.nonfinite_samples)
+            out["warnings"].push_back(fmt::format("{} samples came out NaN or infinite and were shaded black",
+                                                  stats.nonfinite_samples));
+        if (!ok && timed_out.load()) {
+            out["error"] = fmt::format("the render took longer than {:g} s and was stopped", ServeLimits::kTimeLimitSeconds);
+            out["ms"] = ms_since(t0);
+            return out;
+        }
+        if (!ok && mine->load()) return cancelled(out);
+        if (!ok) {
+            // A run-time error names its source line ("... at FILE:LINE"): show it there too.
+            out["error"] = error;
+            static const std::regex kAt(R"( at ([^ :]+):(\d+))");
+            std::smatch m;
+            if (std::regex_search(error, m, kAt) && m[1] == m_file)
+                out["diagnostics"].push_back({{"severity", "error"}, {"message", error}, {"file", m_file},
+                                              {"line", std::stoi(m[2])}, {"column", 0}, {"notes", json::array()}});
+            out["ms"] = ms_since(t0);
+            return out;
+        }
+        auto te = Clock::now();
+        std::vector<unsigned char> png;
+        if (!render::encode_png(image, png, error)) {
+            out["error"] = "cannot encode the image: " + error;
+            return out;
+        }
+        out["encode_ms"] = ms_since(te);
+        out["image"] = base64(png);
+        out["samples"] = stats.samples;
+        out["instructions_per_sample"] =
+            stats.samples ? static_cast<double>(stats.instructions) / static_cast<double>(stats.samples) : 0.0;
+        out["ok"] = true;
+        out["ms"] = ms_since(t0);
+        return out;
+    }
+
+private:
+    static json cancelled(json& out) {
+        out["cancelled"] = true;
+        out["error"] = "a newer request replaced this one";
+        return out;
+    }
+
+    std::string m_file;
+    std::vector<std::string> m_includes;
+    int m_threads;
+    std::unique_ptr<TextureSource> m_textures;
+    std::vector<render::ShaderInstance> m_lights;
+    std::mutex m_run_mutex;
+    std::shared_ptr<Compiled> m_compiled;  // guarded by m_run_mutex
+    std::mutex m_latest_mutex;
+    std::shared_ptr<std::atomic<bool>> m_latest;  // the newest request's cancel flag
+    bool m_stopping = false;
+};
+
+void send_json(httplib::Response& res, int status, const json& body) {
+    res.status = status;
+    res.set_content(dump(body), "application/json");
+}
+
+void send_error(httplib::Response& res, int status, const std::string& message) {
+    send_json(res, status, {{"ok", false}, {"error", message}});
+}
+
+const char* content_type(std::string_view path) {
+    auto ends = [&](std::string_view e) { return path.size() >= e.size() && path.substr(path.size() - e.size()) == e; };
+    if (ends(".html")) return "text/html; charset=utf-8";
+    if (ends(".js")) return "text/javascript; charset=utf-8";
+    if (ends(".css")) return "text/css; charset=utf-8";
+    if (ends(".svg")) return "image/svg+xml";
+    if (ends(".png")) return "image/png";
+    return "application/octet-stream";
+}
+
+bool read_start_shader(const std::string& spec, std::string& file, std::string& text, std::string& error) {
+    std::string name = spec.empty() ? "brick" : spec;
+    std::error_code ec;
+    if (!std::filesystem::exists(name, ec) && name.find('/') == std::string::npos &&
+        name.find('.') == std::string::npos && embedded_shader(name)) {
+        file = name + ".sl";
+        text = embedded_shader(name);
+        return true;
+    }
+    if (name.size() >= 4 && name.substr(name.size() - 4) == ".slo") {
+        error = fmt::format("{}: the preview edits source; give the .sl file", name);
+        return false;
+    }
+    std::string why;
+    if (!read_file(name, text, why)) {
+        error = fmt::format("{}: {}", name, why);
+        return false;
+    }
+    file = std::filesystem::path(name).filename().string();
+    return true;
+}
+
+}  // namespace
+
+int serve(const ServeOptions& o) {
+    int port = ServeLimits::kDefaultPort;
+    if (!o.port.empty()) {
+        auto [end, ec] = std::from_chars(o.port.data(), o.port.data() + o.port.size(), port);
+        if (ec != std::errc() || end != o.port.data() + o.port.size() || port < 0 || port > 65535) {
+            std::fprintf(stderr, "error: --serve %s: expected a port number from 0 (any free port) to 65535\n",
+                         o.port.c_str());
+            return 2;
+        }
+    }
+    std::string file, source, error;
+    if (!read_start_shader(o.shader, file, source, error)) {
+        std::fprintf(stderr, "error: %s\n", error.c_str());
+        return 1;
+    }
+    // The starting file's folder comes first, so its #includes resolve as they do for slrender.
+    std::vector<std::string> includes;
+    if (!o.shader.empty() && o.shader.find('/') != std::string::npos)
+        includes.push_back(std::filesystem::path(o.shader).parent_path().string());
+    includes.insert(includes.end(), o.includes.begin(), o.includes.end());
+    int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    Preview preview(file, includes, threads);
+    if (!preview.load_lights(error)) {
+        std::fprintf(stderr, "error: the preview's lights do not load: %s\n", error.c_str());
+        return 1;
+    }
+
+    // The page's menu of shipped shaders lists the surfaces (lights cannot be previewed).
+    json examples = json::array();
+    for (const std::string& n : embedded_shader_names()) {
+        bc::Program p;
+        std::string why;
+        if (load_named_shader(n, {}, p, why) && p.kind == bc::ShaderKind::Surface) examples.push_back(n);
+    }
+
+    httplib::Server server;
+    server.set_payload_max_length(ServeLimits::kMaxBodyBytes);
+    server.set_read_timeout(5, 0);
+    server.set_write_timeout(5, 0);
+    server.set_keep_alive_timeout(5);
+    server.set_default_headers({{"Cache-Control", "no-store"},
+                                {"X-Content-Type-Options", "nosniff"},
+                                {"Content-Security-Policy",
+                                 "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'"}});
+    int bound_port = port;
+    // Only this machine's pages may talk to the server: a Host header other than 127.0.0.1 or
+    // localhost with our port is a page elsewhere reaching in through DNS rebinding.
+    server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
+        if (req.has_header("Host")) {
+            std::string host = req.get_header_value("Host");
+            if (host != fmt::format("127.0.0.1:{}", bound_port) && host != fmt::format("localhost:{}", bound_port)) {
+                send_error(res, 403, "the preview answers only requests for 127.0.0.1 or localhost");
+                return httplib::Server::HandlerResponse::Handled;
+            }
+        }
+        return httplib::Server::HandlerResponse::Unhandled;
+    });
+    // Every 4xx and 5xx carries a JSON body, including those httplib makes itself (413, 404).
+    server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
+        if (!res.body.empty()) return;
+        const char* what = res.status == 404 ? "no such route"
+                         : res.status == 413 ? "the request is larger than the preview accepts"
+                         : res.status == 405 ? "method not allowed"
+                                             : "bad request";
+        send_error(res, res.status, fmt::format("{} ({})", what, res.status));
+    });
+    server.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+        std::string what = "internal error";
+        try {
+            if (ep) std::rethrow_exception(ep);
+        } catch (const std::exception& e) {
+            what = e.what();
+        } catch (...) {
+        }
+        send_error(res, 500, what);
+    });
+
+    server.Get("/api/start", [&](const httplib::Request&, httplib::Response& res) {
+        json limits = {{"max_side", ServeLimits::kMaxSide}, {"min_side", ServeLimits::kMinSide},
+                       {"max_spp", ServeLimits::kMaxSpp}, {"max_body_bytes", ServeLimits::kMaxBodyBytes},
+                       {"time_limit_s", ServeLimits::kTimeLimitSeconds},
+                       {"instruction_budget", ServeLimits::kInstructionBudget}};
+        send_json(res, 200, {{"file", file}, {"source", source}, {"examples", examples}, {"limits", limits},
+                             {"version", kVersion}});
+    });
+    server.Get(R"(/api/example/([A-Za-z0-9_]+))", [&](const httplib::Request& req, httplib::Response& res) {
+        const char* text = embedded_shader(req.matches[1]);
+        if (!text) return send_error(res, 404, fmt::format("no shipped shader '{}'", req.matches[1].str()));
+        send_json(res, 200, {{"name", req.matches[1].str()}, {"source", text}});
+    });
+    server.Post("/api/render", [&](const httplib::Request& req, httplib::Response& res) {
+        // A JSON content type makes a browser ask first before a page from elsewhere may post.
+        if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0)
+            return send_error(res, 415, "send the request as application/json");
+        Request r;
+        std::string why;
+        if (!parse_request(req.body, r, why)) return send_error(res, 400, why);
+        send_json(res, 200, preview.run(r));
+    });
+    server.Get(R"(/(.*))", [&](const httplib::Request& req, httplib::Response& res) {
+        std::string path = req.matches[1];
+        if (path.find("..") != std::string::npos || path.find('\\') != std::string::npos)
+            return send_error(res, 400, "paths may not leave the page's folder");
+        if (path.empty()) path = "index.html";
+        const ServeAsset* a = find_serve_asset(path);
+        if (!a) return send_error(res, 404, fmt::format("no such file '{}'", path));
+        res.set_content(reinterpret_cast<const char*>(a->data), a->size, content_type(path));
+    });
+
+    catch_interrupts();
+    if (port == 0) {
+        bound_port = server.bind_to_any_port("127.0.0.1");
+        if (bound_port < 0) port = -1;
+    } else if (!server.bind_to_port("127.0.0.1", port)) {
+        port = -1;
+    }
+    if (port < 0) {
+        std::fprintf(stderr, "error: cannot listen on 127.0.0.1:%s (is the port in use?)\n",
+                     o.port.empty() ? std::to_string(ServeLimits::kDefaultPort).c_str() : o.port.c_str());
+        return 1;
+    }
+    std::printf("slrender: preview at http://127.0.0.1:%d/ (editing %s; Ctrl-C stops)\n", bound_port, file.c_str());
+    std::fflush(stdout);
+    // The signal handler only sets a flag; this thread turns it into a stop of the server.
+    std::atomic<bool> done{false};
+    std::thread watcher([&] {
+        bool stopped = false;
+        while (!done.load()) {
+            if (!stopped && interrupted().load() && server.is_running()) {
+                preview.cancel_all();
+                server.stop();
+                stopped = true;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+    });
+    bool ok = server.listen_after_bind();
+    done.store(true);
+    watcher.join();
+    if (interrupted()) stop_for_interrupt("slrender", "preview stopped");
+    if (!ok) {
+        std::fprintf(stderr, "error: the preview server stopped unexpectedly\n");
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace mortar::tools

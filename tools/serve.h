@@ -1,0 +1,41 @@
+// slrender --serve: the live preview, a small HTTP server on 127.0.0.1 whose page edits a shader
+// and shows it rendered, with a control per parameter and the compiler's diagnostics at their lines.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace mortar::tools {
+
+/// What the preview refuses, so that no request can crash it, hang it or exhaust its memory.
+struct ServeLimits {
+    static constexpr int kDefaultPort = 8731;
+    static constexpr size_t kMaxBodyBytes = 1u << 20;  // larger requests get 413
+    static constexpr int kMinSide = 8, kMaxSide = 1024;  // pixels, each side of the image
+    static constexpr int kMaxSpp = 64;
+    static constexpr size_t kMaxParams = 1024;          // entries of a request's "params"
+    static constexpr size_t kMaxParamValues = 4096;     // numbers in one parameter's value
+    static constexpr uint64_t kInstructionBudget = 1'000'000;  // VM dispatches per grid
+    static constexpr double kTimeLimitSeconds = 10.0;   // per render; it is stopped after that
+    static constexpr size_t kMaxPrintBytes = 64u << 10;  // shader printf output returned per render
+};
+
+struct ServeOptions {
+    /// The shader the editor starts with: a .sl file, a shipped shader's name, or empty (brick).
+    std::string shader;
+    /// #include search path for the edited source (the starting file's folder is searched first).
+    std::vector<std::string> includes;
+    /// The port as given after --serve: empty for kDefaultPort, "0" for any free port.
+    std::string port;
+    /// Render threads; 0: one per core.
+    int threads = 0;
+};
+
+/// Serves the preview until SIGINT or SIGTERM, which end the process as the signal would
+/// (tools/interrupt.h). Prints "slrender: preview at http://127.0.0.1:PORT/" on stdout once it
+/// listens. Returns 2 for a bad port, 1 if the starting shader or the lights do not load or the
+/// port cannot be bound.
+int serve(const ServeOptions& options);
+
+}  // namespace mortar::tools
