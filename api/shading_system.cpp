@@ -97,29 +97,13 @@ struct Shader::Impl {
 
 namespace {
 
-// The program cut after its parameters' default code, so that computing the defaults does not
-// run the body: the body may assign a parameter (the default would then be its value) or loop
-// until its budget runs out (no default at all). The whole program if the cut does not verify.
-bc::Program defaults_only(const bc::Program& prog) {
-    uint32_t end = 0;
-    for (const bc::Param& p : prog.params) end = std::max(end, p.default_end);
-    bc::Program cut = prog;
-    cut.code.resize(std::min(static_cast<size_t>(end), cut.code.size()));
-    cut.code.push_back(bc::Instr{});  // END
-    cut.lines.erase(std::remove_if(cut.lines.begin(), cut.lines.end(),
-                                   [&](const bc::LineEntry& l) { return l.pc >= cut.code.size(); }),
-                    cut.lines.end());
-    std::string why;
-    return bc::verify(cut, why) ? cut : prog;
-}
-
 // Wraps a program that verified: its parameters with their defaults, computed by running the
 // default code once on a single point.
 void make_shader(bc::Program program, Shader::Impl& impl) {
     auto code = std::make_shared<detail::Compiled>();
     code->program = std::move(program);
     const bc::Program& prog = code->program;
-    const bc::Program defaults = defaults_only(prog);
+    const bc::Program defaults = bc::defaults_only(prog);
     std::string why;
     std::unique_ptr<Vm> vm = Vm::create(defaults, why);
     if (vm) vm->set_instruction_budget(1'000'000);

@@ -1,6 +1,7 @@
 // The .slo encoding, the verifier and the disassembler.
 #include "runtime/bytecode.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -606,6 +607,18 @@ bool verify(const Program& p, std::string& error) {
     error.clear();
     Verifier v(p, error);
     return v.run();
+}
+
+Program defaults_only(const Program& p) {
+    uint32_t end = 0;
+    for (const Param& q : p.params) end = std::max(end, q.default_end);
+    Program cut = p;
+    cut.code.resize(std::min(static_cast<size_t>(end), cut.code.size()));
+    cut.code.push_back(Instr{});  // END
+    cut.lines.erase(std::remove_if(cut.lines.begin(), cut.lines.end(), [&](const LineEntry& l) { return l.pc >= cut.code.size(); }),
+                    cut.lines.end());
+    std::string why;
+    return verify(cut, why) ? cut : p;
 }
 
 // --- disassembly ---------------------------------------------------------------------------------

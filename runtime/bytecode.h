@@ -132,6 +132,11 @@ std::vector<uint8_t> serialize(const Program& p);
 bool deserialize(const uint8_t* data, size_t size, Program& out, std::string& error);
 bool verify(const Program& p, std::string& error);
 
+/// The program cut after its parameters' default code, with END appended: one run computes the
+/// defaults without the body (which may assign a parameter, or run long). The whole program if
+/// the cut does not verify. For hosts that show defaults (slinfo, the API, the live preview).
+Program defaults_only(const Program& p);
+
 /// Readable assembly. `source_line(file, line)` may return the source text to print above the
 /// instructions that came from it (or an empty string).
 std::string disassemble(const Program& p,

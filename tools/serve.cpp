@@ -150,16 +150,8 @@ Compiled compile(const std::string& file, const std::string& source, const std::
     // Defaults may be expressions: run the program's default code once on one point. The body is
     // cut off (it may assign a parameter, whose control would then show the body's value); the
     // small budget covers the whole program when the cut does not verify.
-    bc::Program defaults = c.program;
-    uint32_t end = 0;
-    for (const bc::Param& p : defaults.params) end = std::max(end, p.default_end);
-    defaults.code.resize(std::min(static_cast<size_t>(end), defaults.code.size()));
-    defaults.code.push_back(bc::Instr{});  // END
-    defaults.lines.erase(std::remove_if(defaults.lines.begin(), defaults.lines.end(),
-                                        [&](const bc::LineEntry& l) { return l.pc >= defaults.code.size(); }),
-                         defaults.lines.end());
+    const bc::Program defaults = bc::defaults_only(c.program);
     std::string why;
-    if (!bc::verify(defaults, why)) defaults = c.program;
     auto vm = Vm::create(defaults, why);
     if (vm) {
         vm->set_instruction_budget(kDefaultsBudget);

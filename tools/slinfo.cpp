@@ -28,9 +28,10 @@ int main(int argc, char** argv) {
         if (!error.empty()) std::fprintf(stderr, "error: %s\n", error.c_str());
         return 1;
     }
-    // Defaults may be expressions: run the program's default code once on a single point.
+    // Defaults may be expressions: run the program's default code (not the body, which may assign
+    // a parameter) once on a single point.
     std::string why;
-    auto vm = mortar::Vm::create(prog, why);
+    auto vm = mortar::Vm::create(mortar::bc::defaults_only(prog), why);
     bool have_defaults = vm && vm->run(1, 1, why);
     std::string out = fmt::format("{} {}\n", mortar::bc::shader_kind_name(prog.kind), prog.str(prog.name));
     for (const auto& p : prog.params) {

@@ -52,6 +52,15 @@ TEST(Tools, SlinfoEvaluatesDefaultExpressionsAndReadsSource) {
     EXPECT_NE(out.find("    uniform point from = [0 0 0]\n"), std::string::npos) << out;
 }
 
+TEST(Tools, SlinfoShowsTheDeclaredDefaultsNotWhatTheBodyDoes) {
+    // The body doubles Kd and then never ends: slinfo runs only the default code, so it prints
+    // the declared 0.5 (not 1) and does not spend the body's instruction budget.
+    TempDir dir;
+    std::string sl = dir.write("q.sl", "surface q(float Kd = 0.5) { Kd *= 2; while (1) Ci = Kd; }\n"), out, err;
+    ASSERT_EQ(run(slinfo(sl), &out, &err), 0) << err;
+    EXPECT_EQ(out, "surface q\n    uniform float Kd = 0.5\n");
+}
+
 TEST(Tools, SlcWithoutOutputNamesTheFileAfterTheShader) {
     TempDir dir;
     std::string out, err;
