@@ -179,7 +179,9 @@ private:
     std::vector<std::unordered_map<const Symbol*, Reg>> m_frames;  // variables per inlined instance
     std::unordered_map<std::string, Reg> m_globals;
     std::unordered_map<uint32_t, std::vector<float>> m_consts;
-    std::map<std::pair<int, std::vector<float>>, Reg> m_const_pool;
+    // Keyed by the values' bits, so -0.0 and 0.0 stay two constants and a NaN is itself (a
+    // float comparison would merge the first pair and is no ordering at all for NaN).
+    std::map<std::pair<int, std::vector<uint32_t>>, Reg> m_const_pool;
     std::unordered_map<std::string, uint32_t> m_strings;
     std::unordered_map<std::string, Reg> m_string_consts;
     std::vector<Reg> m_temps_in_use;
@@ -465,7 +467,9 @@ void Codegen::free_temps_to(size_t mark) {
 }
 
 Reg Codegen::const_numbers(RegKind kind, const std::vector<float>& values) {
-    auto key = std::make_pair(static_cast<int>(kind), values);
+    std::vector<uint32_t> bits(values.size());
+    std::memcpy(bits.data(), values.data(), values.size() * sizeof(float));
+    auto key = std::make_pair(static_cast<int>(kind), std::move(bits));
     auto it = m_const_pool.find(key);
     if (it != m_const_pool.end()) return it->second;
     uint32_t length = static_cast<uint32_t>(values.size() / static_cast<size_t>(bc::components(kind)));

@@ -1,7 +1,6 @@
 // The parser's token source (preprocessed tokens to bison symbols), node builders and driver.
 #include "compiler/parse.h"
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
@@ -109,11 +108,10 @@ Parser::symbol_type yylex(ParseContext& ctx) {
         return Parser::make_IDENT(t.text, loc);
     }
     case TokKind::Number: {
-        errno = 0;
+        // Too large is what rounds to infinity as a float (at or beyond FLT_MAX plus half an ulp),
+        // so FLT_MAX as <float.h> writes it, 3.40282347e+38, is a valid literal.
         double v = std::strtod(t.text.c_str(), nullptr);
-        if (errno == ERANGE && std::isinf(v))
-            ctx.diags.error(t.loc, fmt::format("number '{}' is too large for a float", t.text));
-        else if (std::fabs(v) > 3.4028234663852886e38)
+        if (std::isinf(std::strtof(t.text.c_str(), nullptr)) || std::isinf(v))
             ctx.diags.error(t.loc, fmt::format("number '{}' is too large for a float", t.text));
         return Parser::make_NUMBER(v, loc);
     }

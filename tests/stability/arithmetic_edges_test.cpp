@@ -24,8 +24,8 @@ TEST(ArithmeticEdges, EveryDocumentedRuleHoldsLiteralUniformVaryingAndMasked) {
 }
 
 TEST(ArithmeticEdges, KnownBugsInFoldingLiterals) {
-    // The cases whose rule does not hold today, each with the reason: some literal expressions
-    // come out of the compiler's constant pool as a different constant.
+    // The cases whose rule does not hold today, each with the reason (none at the moment: the
+    // constant pool's -0.0 and NaN bugs are fixed, and those cases run in the test above).
     std::string report;
     for (const Case& c : cases()) {
         if (!c.known_bug) continue;
@@ -44,11 +44,6 @@ TEST(ArithmeticEdges, TheLargestFloatIsAValidLiteral) {
     std::string err;
     EXPECT_TRUE(compile_text("exact.sl", "surface exact() { Ci = 3.4028234663852886e+38; }", prog, err)) << err;
     EXPECT_FALSE(compile_text("over.sl", "surface over() { Ci = 3.40282357e+38; }", prog, err));
-    const bool nine_digits = compile_text("flt_max.sl", "surface flt_max() { Ci = 3.40282347e+38; }", prog, err);
-    if (!nine_digits)
-        GTEST_SKIP() << "known bug (compiler/parse.cpp, the Number token): a literal is refused when its double value exceeds "
-                        "FLT_MAX rather than when it rounds to infinity as a float, so FLT_MAX as <float.h> and printf(\"%.9g\") "
-                        "write it is an error: "
-                     << err;
-    EXPECT_TRUE(nine_digits);
+    EXPECT_TRUE(compile_text("flt_max.sl", "surface flt_max() { Ci = 3.40282347e+38; }", prog, err)) << err;
+    EXPECT_FALSE(compile_text("neg_over.sl", "surface neg_over() { Ci = -3.40282357e+38; }", prog, err));
 }

@@ -115,10 +115,7 @@ inline std::vector<Case> cases() {
              const float fa = static_cast<float>(a), fb = static_cast<float>(b);
              return static_cast<double>(fa * fa - fb * fb);
          },
-         {{1e30f, 1e30f}, {1e30f, 2}, {3, 2}},
-         "compiler/codegen.cpp, const_numbers: the constant pool is a std::map keyed on float values, where a NaN is "
-         "neither less nor greater than anything, so a literal expression that folds to NaN becomes whichever constant the "
-         "lookup meets: 1e30 * 1e30 - 1e30 * 1e30 becomes the shader's constant 0, while the VM gives NaN"},
+         {{1e30f, 1e30f}, {1e30f, 2}, {3, 2}}},
         {"division saturates", "(A * B) / B",
          [](double a, double b) {
              const float p = static_cast<float>(a) * static_cast<float>(b);
@@ -126,10 +123,7 @@ inline std::vector<Case> cases() {
          },
          {{1e30f, 1e30f}, {-1e30f, 1e30f}, {3, 4}}},
         {"a negative zero literal is negative", "atan(A, -1) + pow(A, B)",
-         [](double a, double b) { return std::atan2(a, -1.0) + saturate(std::pow(a, b)); }, {{-0.0f, -1}, {0.0f, -1}},
-         "compiler/codegen.cpp, const_numbers: the same pool takes -0.0 for the constant 0 (they compare equal), so "
-         "atan(-0.0, -1) is pi, not -pi, and pow(-0.0, -1) is +FLT_MAX, not -FLT_MAX, while the VM's negation of a zero "
-         "parameter gives -0"},
+         [](double a, double b) { return std::atan2(a, -1.0) + saturate(std::pow(a, b)); }, {{-0.0f, -1}, {0.0f, -1}}},
     };
 }
 

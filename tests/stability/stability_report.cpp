@@ -419,8 +419,10 @@ int main() {
     bc::Program lit_max;
     const bool flt_max_literal = compile_text("flt_max.sl", "surface flt_max() { Ci = 3.40282347e+38; }", lit_max, err);
     summary.add("arithmetic edges (docs/language.md's rules)", "a rule broken in some form",
-                fmt::format("{} of {} cases, in the literal form only: {}{}", total - held, total, broken,
-                            flt_max_literal ? "" : "; the literal 3.40282347e+38 (FLT_MAX) is refused"),
+                held == total && flt_max_literal
+                    ? std::string("none: every case holds, and the literal 3.40282347e+38 (FLT_MAX) compiles")
+                    : fmt::format("{} of {} cases: {}{}", total - held, total, broken,
+                                  flt_max_literal ? "" : "; the literal 3.40282347e+38 (FLT_MAX) is refused"),
                 fmt::format("{} of {} cases hold in all four forms (IEEE overflow of + - * included)", held, total),
                 "literal, uniform, varying and masked");
 
