@@ -640,9 +640,16 @@ bool Vm::set_param(std::string_view name, const float* values, size_t count) {
     const bc::Param& p = m_impl->prog.params[it->second];
     const bc::Register& r = m_impl->prog.regs[p.reg];
     if (r.kind == RegKind::String) return false;
-    size_t want = static_cast<size_t>(bc::components(r.kind)) * r.length * (r.varying ? N : 1);
-    if (count != want) return false;
-    std::copy(values, values + count, m_impl->reg(p.reg));
+    const size_t once = static_cast<size_t>(bc::components(r.kind)) * r.length;
+    float* d = m_impl->reg(p.reg);
+    if (r.varying && count == once) {
+        // One value for a varying parameter: the same at every lane (component-major storage).
+        for (size_t k = 0; k < once; ++k) std::fill(d + k * N, d + (k + 1) * N, values[k]);
+    } else if (count == once * (r.varying ? N : 1)) {
+        std::copy(values, values + count, d);
+    } else {
+        return false;
+    }
     m_impl->param_set[it->second] = true;
     return true;
 }

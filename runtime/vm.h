@@ -140,8 +140,8 @@ public:
     bool global_is_varying(std::string_view name) const;
 
     /// Sets a parameter (its default code is then skipped). `values` holds components * length
-    /// floats, once (uniform) or per lane in the layout above (varying). False if unknown or the
-    /// count is wrong.
+    /// floats, once (uniform, or a varying parameter with the same value at every lane) or per
+    /// lane in the layout above (varying). False if unknown or the count is wrong.
     bool set_param(std::string_view name, const float* values, size_t count);
     bool set_param_string(std::string_view name, const std::string& value);
     void clear_params();

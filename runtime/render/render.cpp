@@ -310,16 +310,9 @@ bool apply_params(Vm& vm, const ShaderInstance& s, const Mat4& current_from_shad
             }
         }
         if (!vm.set_param(name, data.data(), data.size())) {
-            std::vector<float> spread;
-            size_t comps = values.size();
-            spread.resize(comps * N);
-            for (size_t c = 0; c < comps; ++c)
-                for (int i = 0; i < N; ++i) spread[c * N + static_cast<size_t>(i)] = data[c];
-            if (!vm.set_param(name, spread.data(), spread.size())) {
-                error = fmt::format("shader '{}': cannot set parameter '{}' from {} value{}", s.program.str(s.program.name),
-                                    name, values.size(), values.size() == 1 ? "" : "s");
-                return false;
-            }
+            error = fmt::format("shader '{}': cannot set parameter '{}' from {} value{}", s.program.str(s.program.name), name,
+                                values.size(), values.size() == 1 ? "" : "s");
+            return false;
         }
     }
     for (const auto& [name, value] : s.string_params) {

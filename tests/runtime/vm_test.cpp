@@ -41,6 +41,16 @@ const std::string kSource = std::string(MORTAR_SOURCE_DIR);
 
 }  // namespace
 
+TEST(Vm, OneValueForAVaryingParameterHoldsAtEveryPoint) {
+    // slrun -p vf=0.25 and the renderer give a varying parameter one value: every lane takes it,
+    // and Ci = vf + u shows both the value and that the lanes stay apart (u = i / 4 on 5 points).
+    GridOptions opt;
+    opt.params = {{"vf", {0.25f}}};
+    std::vector<float> x = run_x("surface t(varying float vf = 0) { Ci = vf + u; }", 5, opt);
+    ASSERT_EQ(x.size(), 5u);
+    for (int i = 0; i < 5; ++i) EXPECT_FLOAT_EQ(x[static_cast<size_t>(i)], 0.25f + static_cast<float>(i) / 4) << i;
+}
+
 TEST(Vm, MaskedLaneKeepsItsValue) {
     // u is 0, 0.5, 1 on three points: only the last takes the branch.
     EXPECT_EQ(run_x(surface("float x = 5; if (u > 0.5) x = 7; Ci = x;"), 3), (std::vector<float>{5, 5, 7}));
