@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "compiler/frontend.h"
+#include "tools/cli.h"
 #include "tools/tool_util.h"
 
 int main(int argc, char** argv) {
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> includes, defines;
     std::string output;
     bool check_only = false, assembly = false, no_opt = false;
-    app.add_option("file", input, "the shader source (.sl)")->required();
+    CLI::Option* file = app.add_option("file", input, "the shader source (.sl)");
     app.add_option("-I", includes, "add DIR to the #include search path (after the shader's folder)")
         ->type_name("DIR")->allow_extra_args(false);
     app.add_option("-D", defines, "define macro NAME, as VALUE or 1")->type_name("NAME[=VALUE]")->allow_extra_args(false);
@@ -28,11 +29,7 @@ int main(int argc, char** argv) {
                                  "NAME being the shader's name)")->type_name("FILE");
     app.add_flag("-S", assembly, "print the bytecode as assembly, each instruction under its source line");
     app.add_flag("--no-optimize", no_opt, "no constant folding or dead-code removal");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
-    }
+    if (int status = mortar::tools::parse_command_line(app, argc, argv, file); status >= 0) return status;
 
     mortar::PreprocessOptions pp;
     pp.include_dirs = includes;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "runtime/vm.h"
+#include "tools/cli.h"
 #include "tools/tool_util.h"
 
 int main(int argc, char** argv) {
@@ -15,13 +16,9 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("slinfo (Mortar) ") + mortar::tools::kVersion);
     std::string input;
     std::vector<std::string> includes;
-    app.add_option("file", input, "a compiled shader (.slo) or its source (.sl)")->required();
+    CLI::Option* file = app.add_option("file", input, "a compiled shader (.slo) or its source (.sl)");
     app.add_option("-I", includes, "#include search path for a .sl file")->type_name("DIR")->allow_extra_args(false);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
-    }
+    if (int status = mortar::tools::parse_command_line(app, argc, argv, file); status >= 0) return status;
     mortar::bc::Program prog;
     std::string error;
     if (!mortar::tools::load_shader(input, includes, prog, error)) {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "runtime/grid.h"
+#include "tools/cli.h"
 #include "tools/tool_util.h"
 
 namespace {
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> image;
     std::vector<int> grid{1, 1}, tile{16, 16};
     uint64_t budget = 50'000'000;
-    app.add_option("file", input, "the shader (.sl source or .slo)")->required();
+    CLI::Option* file = app.add_option("file", input, "the shader (.sl source or .slo)");
     app.add_option("--grid", grid, "grid size in points")->expected(2)->type_name("W H");
     app.add_option("--tile", tile, "points per VM run (W*H at most 256)")->expected(2)->type_name("W H");
     app.add_option("-p,--param", params, "set a parameter: NAME=V1[,V2,...] or NAME=\"text\"")->type_name("NAME=VALUE");
@@ -62,11 +63,7 @@ int main(int argc, char** argv) {
     app.add_option("--noise", noise_name, "the noise behind noise(), snoise() and pnoise(): gradient, value, improved or simplex")
         ->check(CLI::IsMember({"gradient", "value", "improved", "simplex"}));
     app.add_option("-I", includes, "#include search path for a .sl file")->type_name("DIR")->allow_extra_args(false);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
-    }
+    if (int status = mortar::tools::parse_command_line(app, argc, argv, file); status >= 0) return status;
     mortar::bc::Program prog;
     std::string error;
     if (!mortar::tools::load_shader(input, includes, prog, error)) {

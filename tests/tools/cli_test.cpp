@@ -59,6 +59,9 @@ TEST(CommandLine, UsageErrorsExitTwoWithAMessageOnStderr) {
         EXPECT_EQ(run(kBin + "/" + std::string(tool), &out, &err), 2) << tool;
         EXPECT_EQ(out, "") << tool;
         EXPECT_NE(err.find("file is required"), std::string::npos) << tool << err;
+        // An unknown option is named, even with the input missing as well.
+        EXPECT_EQ(run(kBin + "/" + std::string(tool) + " --bogus", &out, &err), 2) << tool;
+        EXPECT_NE(err.find("--bogus"), std::string::npos) << tool << err;
     }
     std::string out, err;
     EXPECT_EQ(run(kBin + "/slrender " + shader + " --spp 0 -o " + dir.file("x.png"), &out, &err), 2);
