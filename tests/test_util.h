@@ -1,6 +1,10 @@
-// Helpers shared by tests: a scratch folder and running one of the built programs.
+// Helpers shared by tests: a scratch folder, reading a file, and running one of the built
+// programs (through the shell, or as a child process that signals reach directly).
 #pragma once
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,6 +13,9 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <vector>
+
+extern char** environ;
 
 namespace mortar::test {
 
@@ -31,18 +38,55 @@ struct TempDir {
     std::string file(const std::string& name) const { return (path / name).string(); }
 };
 
+/// A file's whole contents (empty if it cannot be read).
+inline std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 /// Runs a shell command; returns its exit status, with its standard output and error captured.
 inline int run(const std::string& command, std::string* out = nullptr, std::string* err = nullptr) {
     TempDir dir;
     std::string o = dir.file("out"), e = dir.file("err");
     int status = std::system((command + " >" + o + " 2>" + e + " </dev/null").c_str());
-    auto slurp = [](const std::string& p) {
-        std::ifstream in(p, std::ios::binary);
-        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    };
     if (out) *out = slurp(o);
     if (err) *err = slurp(e);
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
+
+/// Starts `args[0]` with the rest as arguments, no shell in between (so a signal reaches the
+/// program itself), standard input from /dev/null and its output and errors into the files
+/// `out` and `err`. The process id, or -1.
+inline pid_t spawn(std::vector<std::string> args, const std::string& out, const std::string& err) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    pid_t pid = -1;
+    if (posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ) != 0) pid = -1;
+    posix_spawn_file_actions_destroy(&files);
+    return pid;
+}
+
+/// A child process, killed and reaped if the test leaves before it has ended.
+struct Child {
+    pid_t pid = -1;
+    int status = 0;  // waitpid's, once ended() has seen it end
+    bool ended() {
+        if (pid <= 0) return true;
+        if (waitpid(pid, &status, WNOHANG) != pid) return false;
+        pid = -1;
+        return true;
+    }
+    ~Child() {
+        if (pid <= 0) return;
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+    }
+};
 
 }  // namespace mortar::test

@@ -17,11 +17,6 @@ namespace tools = mortar::tools;
 
 namespace {
 
-std::string contents(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 size_t entries(const TempDir& dir) {
     size_t n = 0;
     for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path)) ++n;
@@ -45,7 +40,7 @@ TEST(WriteUnlessInterrupted, WritesInAPrivateFolderThenMovesTheFileIntoPlace) {
     std::filesystem::path p(seen);
     EXPECT_EQ(p.filename(), "frame.png");
     EXPECT_EQ(p.parent_path().parent_path(), dir.path);
-    EXPECT_EQ(contents(target), "new image");
+    EXPECT_EQ(mortar::test::slurp(target), "new image");
     EXPECT_EQ(entries(dir), 1u);
 }
 
@@ -62,7 +57,7 @@ TEST(WriteUnlessInterrupted, AFailedWriteLeavesTheTargetAndNothingElse) {
         "test", "nothing written", error);
     EXPECT_FALSE(ok);
     EXPECT_EQ(error, "disk full");
-    EXPECT_EQ(contents(target), "earlier");
+    EXPECT_EQ(mortar::test::slurp(target), "earlier");
     EXPECT_EQ(entries(dir), 1u);
 }
 
@@ -89,6 +84,6 @@ TEST(WriteUnlessInterruptedDeathTest, AnInterruptDuringTheWriteStopsTheProcessAn
         },
         testing::KilledBySignal(SIGTERM), "^test: stopped by SIGTERM; nothing written\n$");
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
-    EXPECT_EQ(contents(target), "earlier");
+    EXPECT_EQ(mortar::test::slurp(target), "earlier");
     EXPECT_EQ(entries(dir), 1u);
 }

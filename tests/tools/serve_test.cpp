@@ -20,19 +20,15 @@
 #include "tests/test_util.h"
 #include "tools/serve.h"
 
-extern char** environ;
 
 namespace {
 
 using nlohmann::json;
 using mortar::tools::ServeLimits;
 
-const std::string kBin = MORTAR_BIN_DIR;
+using mortar::test::slurp;
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+const std::string kBin = MORTAR_BIN_DIR;
 
 std::vector<unsigned char> unbase64(const std::string& s) {
     auto value = [](char c) -> int {
@@ -83,17 +79,7 @@ protected:
     static void SetUpTestSuite() {
         s_dir = new mortar::test::TempDir;
         std::string out = s_dir->file("out"), err = s_dir->file("err");
-        std::vector<std::string> args{kBin + "/slrender", "--serve", "0", "--threads", "2"};
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        posix_spawn_file_actions_t files;
-        posix_spawn_file_actions_init(&files);
-        posix_spawn_file_actions_addopen(&files, 0, "/dev/null", O_RDONLY, 0);
-        posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (posix_spawn(&s_pid, argv[0], &files, nullptr, argv.data(), environ) != 0) s_pid = -1;
-        posix_spawn_file_actions_destroy(&files);
+        s_pid = mortar::test::spawn({kBin + "/slrender", "--serve", "0", "--threads", "2"}, out, err);
         auto start = std::chrono::steady_clock::now();
         static const std::regex kListening(R"(preview at http://127\.0\.0\.1:(\d+)/)");
         while (s_pid > 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(20)) {

@@ -15,6 +15,7 @@
 #include "tests/test_util.h"
 
 using mortar::test::run;
+using mortar::test::Child;
 using mortar::test::TempDir;
 
 namespace {
@@ -222,45 +223,13 @@ TEST(Slrender, ParametersAndLightsFromTheCommandLine) {
 
 namespace {
 
-std::string contents(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 // Starts slrender with `args` (no shell in between, so the signal reaches slrender itself), its
 // standard output and error going to `out` and `err`.
 pid_t start_slrender(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
     std::vector<std::string> all{kBin + "/slrender"};
     all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t files;
-    posix_spawn_file_actions_init(&files);
-    posix_spawn_file_actions_addopen(&files, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = -1;
-    if (posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ) != 0) pid = -1;
-    posix_spawn_file_actions_destroy(&files);
-    return pid;
+    return mortar::test::spawn(all, out, err);
 }
-
-// A child process that is killed and reaped if the test leaves before it has ended.
-struct Child {
-    pid_t pid = -1;
-    int status = 0;
-    bool ended() {
-        if (waitpid(pid, &status, WNOHANG) != pid) return false;
-        pid = -1;
-        return true;
-    }
-    ~Child() {
-        if (pid <= 0) return;
-        kill(pid, SIGKILL);
-        waitpid(pid, nullptr, 0);
-    }
-};
 
 }  // namespace
 
@@ -278,9 +247,9 @@ TEST(Slrender, AnInterruptStopsTheRenderAndKeepsTheEarlierImage) {
         child.pid = start_slrender({"--res", "2048", "2048", "--spp", "256", "--threads", "2", "--progress", "-o", png},
                                    out, err);
         ASSERT_GT(child.pid, 0);
-        for (auto start = Clock::now(); contents(err).find('[') == std::string::npos;) {
-            ASSERT_FALSE(child.ended()) << "slrender ended before the signal: " << contents(err);
-            ASSERT_LT(Clock::now() - start, std::chrono::seconds(60)) << "no progress bar after 60 s: " << contents(err);
+        for (auto start = Clock::now(); mortar::test::slurp(err).find('[') == std::string::npos;) {
+            ASSERT_FALSE(child.ended()) << "slrender ended before the signal: " << mortar::test::slurp(err);
+            ASSERT_LT(Clock::now() - start, std::chrono::seconds(60)) << "no progress bar after 60 s: " << mortar::test::slurp(err);
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
         ASSERT_EQ(kill(child.pid, sig), 0);
@@ -294,10 +263,10 @@ TEST(Slrender, AnInterruptStopsTheRenderAndKeepsTheEarlierImage) {
         // Ended by the signal itself, as a program without a handler would be (the shell says 130 or 143).
         EXPECT_TRUE(WIFSIGNALED(child.status) && WTERMSIG(child.status) == sig) << "wait status " << child.status;
         EXPECT_TRUE(only_files(dir, {"frame.png"}));
-        EXPECT_EQ(contents(png), earlier);
-        std::string message = contents(err);
+        EXPECT_EQ(mortar::test::slurp(png), earlier);
+        std::string message = mortar::test::slurp(err);
         message = message.substr(message.rfind('\n', message.size() - 2) + 1);
         EXPECT_EQ(message, "slrender: stopped by " + sig_name + "; no image written, " + png + " left as it was\n");
-        EXPECT_EQ(contents(out), "");
+        EXPECT_EQ(mortar::test::slurp(out), "");
     }
 }

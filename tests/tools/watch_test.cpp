@@ -18,56 +18,20 @@
 
 #include "tests/test_util.h"
 
-extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 using Rgb = std::array<int, 3>;
+using mortar::test::Child;
+using mortar::test::slurp;
+using mortar::test::spawn;
 using mortar::test::TempDir;
 
 const std::string kBin = MORTAR_BIN_DIR;
 // Generous: the suite runs beside other tests on a loaded two-core machine.
 constexpr auto kTimeout = std::chrono::seconds(20);
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// A child process, killed and reaped if the test leaves before it has ended.
-struct Child {
-    pid_t pid = -1;
-    int status = 0;
-    bool ended() {
-        if (pid <= 0) return true;
-        if (waitpid(pid, &status, WNOHANG) != pid) return false;
-        pid = -1;
-        return true;
-    }
-    ~Child() {
-        if (pid <= 0) return;
-        kill(pid, SIGKILL);
-        waitpid(pid, nullptr, 0);
-    }
-};
-
-// No shell in between, so a signal reaches slrender itself.
-pid_t spawn(std::vector<std::string> args, const std::string& out, const std::string& err) {
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t files;
-    posix_spawn_file_actions_init(&files);
-    posix_spawn_file_actions_addopen(&files, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&files, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&files, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    pid_t pid = -1;
-    if (posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ) != 0) pid = -1;
-    posix_spawn_file_actions_destroy(&files);
-    return pid;
-}
 
 // The centre pixel of an 8-bit image (on the sphere), or nothing while the file is not there.
 bool centre(const std::string& path, Rgb& out) {
