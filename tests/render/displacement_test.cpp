@@ -7,24 +7,13 @@
 
 #include "compiler/frontend.h"
 #include "runtime/render/render.h"
+#include "tests/render/render_util.h"
 
 using namespace mortar;
+using mortar::test::compile_file;
+using mortar::test::compile_text;
 
 namespace {
-
-render::ShaderInstance compile_text(const std::string& name, const std::string& text) {
-    FrontEnd fe;
-    render::ShaderInstance s;
-    EXPECT_TRUE(fe.run_text(name, text, {}) && fe.generate(s.program)) << fe.report();
-    return s;
-}
-
-render::ShaderInstance compile_file(const std::string& path) {
-    FrontEnd fe;
-    render::ShaderInstance s;
-    EXPECT_TRUE(fe.run_file(path, {}) && fe.generate(s.program)) << fe.report();
-    return s;
-}
 
 const std::string kShaders = std::string(MORTAR_SOURCE_DIR) + "/shaders/";
 

@@ -13,8 +13,11 @@
 #include "compiler/frontend.h"
 #include "runtime/render/image_io.h"
 #include "runtime/render/render.h"
+#include "tests/render/render_util.h"
 
 using namespace mortar;
+using mortar::test::compile_file;
+using mortar::test::compile_text;
 
 namespace {
 
@@ -64,13 +67,6 @@ struct Sky {
     }
 };
 
-render::ShaderInstance compile_text(const std::string& text) {
-    FrontEnd fe;
-    render::ShaderInstance s;
-    EXPECT_TRUE(fe.run_text("t.sl", text, {}) && fe.generate(s.program)) << fe.report();
-    return s;
-}
-
 render::Image render_sky(const Sky& sky, const render::ShaderInstance& surface, render::RenderOptions opt) {
     opt.textures = sky.source.get();
     opt.environment = sky.file;
@@ -95,7 +91,7 @@ void expect_near(const rsl::Vec3& a, const rsl::Vec3& b, float tol, const std::s
 
 TEST(Skybox, TheBackgroundIsTheMapAlongEachPixelsRay) {
     Sky sky;
-    auto constant = compile_text("surface k() { Ci = 1; }");
+    auto constant = compile_text("t.sl", "surface k() { Ci = 1; }");
     render::RenderOptions opt;
     opt.width = opt.height = 32;
     opt.object = render::Object::Plane;
@@ -123,8 +119,8 @@ TEST(Skybox, AMirrorSphereReflectsTheSkyInWorldSpaceWhereverTheCameraIs) {
     // the ray along -d comes back along d: the centre pixel mirrors the sky at world direction d.
     // Two surfaces that should agree: environment("raytrace") and trace() take R in current space.
     Sky sky;
-    auto mirror = compile_text("surface m() { Ci = environment(\"raytrace\", reflect(normalize(I), normalize(N))); }");
-    auto tracer = compile_text("surface m() { Ci = trace(P, reflect(normalize(I), normalize(N))); }");
+    auto mirror = compile_text("t.sl", "surface m() { Ci = environment(\"raytrace\", reflect(normalize(I), normalize(N))); }");
+    auto tracer = compile_text("t.sl", "surface m() { Ci = trace(P, reflect(normalize(I), normalize(N))); }");
     for (rsl::Vec3 d : {rsl::Vec3(0.6f, 0.5f, -0.62f), rsl::Vec3(-0.7f, -0.3f, 0.64f), rsl::Vec3(0.2f, -0.4f, -0.9f)}) {
         d = rsl::normalize(d);
         render::RenderOptions opt;
@@ -150,7 +146,7 @@ TEST(Skybox, ShinymetalReflectsTheSkyDrawnBehindIt) {
     shiny.string_params = {{"texturename", sky.file}};
     shiny.params = {{"Ka", {0.0f}}, {"Ks", {0.0f}}, {"Kr", {1.0f}}};
     auto mirror = compile_text(
-        "surface m() { Ci = environment(\"raytrace\", reflect(normalize(I), faceforward(normalize(N), I))); }");
+        "t.sl", "surface m() { Ci = environment(\"raytrace\", reflect(normalize(I), faceforward(normalize(N), I))); }");
     render::RenderOptions opt;
     opt.width = opt.height = 48;
     opt.camera.position[0] = 2;
