@@ -498,7 +498,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
         std::vector<Hit> hits(N);
         uint8_t mask[N];
         std::vector<Vec3> behind(N, bg);                       // what each lane sees past the object
-        std::vector<TextureLookup> sky_at(N);
+        std::vector<TextureLookup> sky_at(N), sky_query;  // every lane's ray; those looked up
         std::vector<int> sky_lanes;
         std::vector<float> sky_rgb(3 * N);
         while (true) {
@@ -550,17 +550,6 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                             }
                         }
                     }
-                if (!o.environment.empty()) {
-                    // The sky, for every lane: behind a miss, and behind a partly transparent hit.
-                    std::string sky_error;
-                    if (!maps.sky(lanes, sky_at.data(), sky_rgb.data(), sky_error)) {
-                        std::lock_guard<std::mutex> lock(error_mutex);
-                        if (first_error.empty()) first_error = fmt::format("environment map '{}': {}", o.environment, sky_error);
-                        return;
-                    }
-                    for (int l = 0; l < lanes; ++l)
-                        behind[static_cast<size_t>(l)] = Vec3(sky_rgb[3 * l], sky_rgb[3 * l + 1], sky_rgb[3 * l + 2]);
-                }
                 bool any = false;
                 for (int l = 0; l < lanes; ++l) any |= mask[l] != 0;
                 if (any) {
@@ -741,6 +730,25 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                 }
                 const float* ci = any ? slot("Ci") : nullptr;
                 const float* oi = any ? slot("Oi") : nullptr;
+                if (!o.environment.empty()) {
+                    // The sky behind each lane that shows it: a miss, or a hit the surface left
+                    // partly transparent (an opaque hit needs no lookup).
+                    sky_lanes.clear();
+                    sky_query.clear();
+                    for (int l = 0; l < lanes; ++l) {
+                        if (mask[l] && (!oi || (oi[l] == 1 && oi[l + N] == 1 && oi[l + 2 * N] == 1))) continue;
+                        sky_lanes.push_back(l);
+                        sky_query.push_back(sky_at[static_cast<size_t>(l)]);
+                    }
+                    std::string sky_error;
+                    if (!sky_query.empty() && !maps.sky(static_cast<int>(sky_query.size()), sky_query.data(), sky_rgb.data(), sky_error)) {
+                        std::lock_guard<std::mutex> lock(error_mutex);
+                        if (first_error.empty()) first_error = fmt::format("environment map '{}': {}", o.environment, sky_error);
+                        return;
+                    }
+                    for (size_t k = 0; k < sky_lanes.size(); ++k)
+                        behind[static_cast<size_t>(sky_lanes[k])] = Vec3(sky_rgb[3 * k], sky_rgb[3 * k + 1], sky_rgb[3 * k + 2]);
+                }
                 for (int l = 0; l < lanes; ++l) {
                     const Vec3& back = behind[static_cast<size_t>(l)];
                     Vec3 c = back;
