@@ -13,6 +13,12 @@ target_link_libraries(bench_render PRIVATE mortar_compiler mortar_render)
 target_include_directories(bench_render PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(bench_render PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# One live-preview update: render and PNG encode (tools/serve.cpp's work per edit).
+add_executable(bench_preview preview_bench.cpp)
+target_link_libraries(bench_preview PRIVATE mortar_compiler mortar_render mortar_image benchmark::benchmark)
+target_include_directories(bench_preview PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(bench_preview PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # The noise variants measured against the lecture's properties (docs/noise.md).
 add_executable(noise_quality noise_quality.cpp)
 target_link_libraries(noise_quality PRIVATE mortar_compiler mortar_image)

@@ -332,25 +332,6 @@ TEST_F(Serve, ConcurrentRequestsAreAllAnswered) {
     EXPECT_GE(rendered, 1);
 }
 
-TEST_F(Serve, A256PreviewOfTheBrickIsQuick) {
-    std::string src = brick();
-    std::vector<double> round_trips, renders;
-    for (int k = 0; k < 7; ++k) {
-        auto start = std::chrono::steady_clock::now();
-        json a = render({{"source", src}, {"width", 256}, {"height", 256}, {"spp", 1},
-                         {"params", {{"Kd", 0.5 + 0.05 * k}}}});
-        round_trips.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-        ASSERT_TRUE(a["ok"].get<bool>());
-        renders.push_back(a["render_ms"].get<double>() + a["encode_ms"].get<double>());
-    }
-    std::sort(round_trips.begin(), round_trips.end());
-    std::sort(renders.begin(), renders.end());
-    std::printf("256x256 brick, 1 spp, 2 threads: median round trip %.1f ms (render and PNG %.1f ms)\n",
-                round_trips[3], renders[3]);
-    // A fraction of a second, with room for slow machines and sanitizer builds.
-    EXPECT_LT(round_trips[3], 1000.0);
-}
-
 TEST_F(Serve, SigtermStopsItAsTheSignalWould) {
     ASSERT_EQ(kill(s_pid, SIGTERM), 0);
     int status = 0;

@@ -80,13 +80,9 @@ TEST(SlrenderWatch, RendersAgainOnEachChangeAndKeepsTheLastGoodImage) {
         }
         return testing::AssertionSuccess();
     };
-    std::vector<double> latencies;
     auto wait_for_colour = [&](const Rgb& want) {
-        auto start = Clock::now();
         Rgb got{};
-        auto result = wait_for("image of " + testing::PrintToString(want), [&] { return centre(png, got) && got == want; });
-        latencies.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
-        return result;
+        return wait_for("image of " + testing::PrintToString(want), [&] { return centre(png, got) && got == want; });
     };
 
     ASSERT_TRUE(wait_for_colour({255, 0, 0}));
@@ -142,11 +138,6 @@ TEST(SlrenderWatch, RendersAgainOnEachChangeAndKeepsTheLastGoodImage) {
     EXPECT_EQ(left, (std::vector<std::string>{"k.png", "k.sl", "tint.h"}));
     Rgb last{};
     EXPECT_TRUE(centre(png, last) && last == (Rgb{255, 0, 0}));
-
-    std::string ms;
-    for (double l : latencies) ms += " " + std::to_string(static_cast<int>(l));
-    RecordProperty("latencies_ms", ms);
-    std::printf("from a change to the new image (ms, the first is the start-up render):%s\n", ms.c_str());
 }
 
 TEST(SlrenderWatch, NeedsAShaderSourceFile) {
