@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,11 @@
 extern char** environ;
 
 namespace mortar::test {
+
+/// How long a test waits for a child process before it calls it hung. Tests assert behaviour,
+/// never speed: this only keeps a hang from stalling the suite, so it is generous enough for a
+/// sanitized build on a loaded machine (timings belong in bench/).
+inline constexpr std::chrono::seconds kHangGuard{120};
 
 /// A fresh folder under the system's temporary folder, removed with everything in it at the end.
 struct TempDir {

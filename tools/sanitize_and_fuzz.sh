@@ -18,7 +18,7 @@ esac
 
 source tools/packages.sh
 extra=()
-[ "$what" = --asan ] || extra=(clang libclang-rt-dev)  # libclang-rt-dev: libFuzzer and clang's sanitizer runtimes
+[ "$what" = --asan ] || extra=(clang libclang-rt-dev)  # in mortar_ci_packages: libFuzzer, clang's sanitizers
 install_missing "${mortar_packages[@]}" "${extra[@]}"
 
 werror=OFF

@@ -380,12 +380,15 @@ public:
         if (stats.nonfinite_samples)
             out["warnings"].push_back(fmt::format("{} samples came out NaN or infinite and were shaded black",
                                                   stats.nonfinite_samples));
-        if (!ok && timed_out.load()) {
+        // A shader's own run-time error (its instruction budget, say) outranks the time limit: in a
+        // slow build another thread may pass the limit while the grid that failed is reporting.
+        const bool stopped = !ok && error == "cancelled";
+        if (stopped && timed_out.load()) {
             out["error"] = fmt::format("the render took longer than {:g} s and was stopped", ServeLimits::kTimeLimitSeconds);
             out["ms"] = ms_since(t0);
             return out;
         }
-        if (!ok && mine->load()) return cancelled(out);
+        if (!ok && mine->load() && !timed_out.load()) return cancelled(out);
         if (!ok) {
             // A run-time error names its source line ("... at FILE:LINE"): show it there too.
             out["error"] = error;

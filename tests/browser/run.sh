@@ -29,7 +29,7 @@ if [ ! -x "$chromium" ]; then
 fi
 command -v node >/dev/null && command -v npm >/dev/null || {
     source "$root/tools/packages.sh"
-    install_missing nodejs npm
+    install_missing "${mortar_node_packages[@]}"
 }
 cd "$here"
 # npm ci only when the installed playwright-core is not the one the lock file names.

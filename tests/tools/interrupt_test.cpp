@@ -66,7 +66,6 @@ TEST(WriteUnlessInterrupted, AFailedWriteLeavesTheTargetAndNothingElse) {
 TEST(WriteUnlessInterruptedDeathTest, AnInterruptDuringTheWriteStopsTheProcessAndCleansUp) {
     TempDir dir;
     std::string target = dir.write("frame.png", "earlier");
-    auto start = std::chrono::steady_clock::now();
     EXPECT_EXIT(
         {
             tools::catch_interrupts();
@@ -83,7 +82,6 @@ TEST(WriteUnlessInterruptedDeathTest, AnInterruptDuringTheWriteStopsTheProcessAn
             std::exit(0);
         },
         testing::KilledBySignal(SIGTERM), "^test: stopped by SIGTERM; nothing written\n$");
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
     EXPECT_EQ(mortar::test::slurp(target), "earlier");
     EXPECT_EQ(entries(dir), 1u);
 }

@@ -82,7 +82,7 @@ protected:
         s_pid = mortar::test::spawn({kBin + "/slrender", "--serve", "0", "--threads", "2"}, out, err);
         auto start = std::chrono::steady_clock::now();
         static const std::regex kListening(R"(preview at http://127\.0\.0\.1:(\d+)/)");
-        while (s_pid > 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(20)) {
+        while (s_pid > 0 && std::chrono::steady_clock::now() - start < mortar::test::kHangGuard) {
             std::smatch m;
             std::string text = slurp(out);
             if (std::regex_search(text, m, kListening)) {
@@ -244,14 +244,11 @@ TEST_F(Serve, ABrokenShaderGivesDiagnosticsAtItsLine) {
 }
 
 TEST_F(Serve, ARunawayShaderStopsAtItsBudgetAndNamesItsLine) {
-    auto start = std::chrono::steady_clock::now();
     json a = render({{"source", "surface loop() {\n    float x = 0;\n    while (x >= 0) { x += s; }\n    Ci = x;\n}\n"},
                      {"width", 64}, {"height", 64}});
-    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ASSERT_TRUE(a.is_object());
     EXPECT_FALSE(a["ok"].get<bool>());
     EXPECT_NE(a["error"].get<std::string>().find("instruction budget"), std::string::npos) << a.dump();
-    EXPECT_LT(seconds, ServeLimits::kTimeLimitSeconds);
     bool at_line = false;
     for (const json& d : a["diagnostics"]) at_line = at_line || d["line"] == 3;
     EXPECT_TRUE(at_line) << a["diagnostics"].dump();

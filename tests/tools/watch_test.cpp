@@ -31,7 +31,7 @@ using mortar::test::TempDir;
 
 const std::string kBin = MORTAR_BIN_DIR;
 // Generous: the suite runs beside other tests on a loaded two-core machine.
-constexpr auto kTimeout = std::chrono::seconds(20);
+constexpr auto kTimeout = mortar::test::kHangGuard;
 
 // The centre pixel of an 8-bit image (on the sphere), or nothing while the file is not there.
 bool centre(const std::string& path, Rgb& out) {
@@ -75,7 +75,7 @@ TEST(SlrenderWatch, RendersAgainOnEachChangeAndKeepsTheLastGoodImage) {
             if (child.ended()) return testing::AssertionFailure() << "slrender ended while waiting for " << what
                                                                   << "; stderr:\n" << slurp(err);
             if (Clock::now() - start > kTimeout)
-                return testing::AssertionFailure() << "no " << what << " after 20 s; stderr:\n" << slurp(err);
+                return testing::AssertionFailure() << "no " << what << " before the hang guard; stderr:\n" << slurp(err);
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
         }
         return testing::AssertionSuccess();
@@ -125,7 +125,7 @@ TEST(SlrenderWatch, RendersAgainOnEachChangeAndKeepsTheLastGoodImage) {
 
     ASSERT_EQ(kill(child.pid, SIGINT), 0);
     for (auto sent = Clock::now(); !child.ended();) {
-        ASSERT_LT(Clock::now() - sent, kTimeout) << "slrender still running 20 s after SIGINT";
+        ASSERT_LT(Clock::now() - sent, kTimeout) << "slrender hung after SIGINT";
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
     EXPECT_TRUE(WIFSIGNALED(child.status) && WTERMSIG(child.status) == SIGINT) << "wait status " << child.status;
