@@ -1,6 +1,9 @@
 // The VM against native C++ on the lecture's brick pattern: 1024x1024 points, one thread, the
 // same builtin code on both sides. Prints each side's median, their ratio, and the VM's
 // instructions per point. Both sides read s and t from the same arrays, 16x16 points a grid.
+// Then the equal-work table: the four shaders other shading systems are measured on
+// (bench/shaders/equal_work) plus fractalsum and wood_noise, per point on one thread at the
+// scalar SIMD target and the best one, as (T(2048^2 grid) - T(1024^2 grid)) / (3 * 1024^2).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -11,6 +14,8 @@
 
 #include "bench/native_shaders.h"
 #include "compiler/frontend.h"
+#include "runtime/grid.h"
+#include "runtime/simd.h"
 #include "runtime/vm.h"
 
 namespace {
@@ -116,6 +121,50 @@ void BM_BrickVM(benchmark::State& state) {
 BENCHMARK(BM_BrickNative)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_BrickVM)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
+// Seconds for one run of `prog` over a side x side grid (slrun's runner, 16x16 tiles).
+double grid_seconds(const mortar::bc::Program& prog, int side) {
+    mortar::GridOptions opt;
+    opt.width = opt.height = side;
+    mortar::GridResult r;
+    std::string error;
+    auto t0 = std::chrono::steady_clock::now();
+    if (!mortar::run_grid(prog, opt, r, error)) {
+        std::fprintf(stderr, "%s\n", error.c_str());
+        std::exit(1);
+    }
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Nanoseconds per point at the current target: the difference of medians of `reps` runs each.
+double ns_per_point(const mortar::bc::Program& prog, int reps) {
+    std::vector<double> small, large;
+    for (int i = 0; i < reps; ++i) {
+        small.push_back(grid_seconds(prog, 1024));
+        large.push_back(grid_seconds(prog, 2048));
+    }
+    return (median(large) - median(small)) / (3.0 * 1024 * 1024) * 1e9;
+}
+
+void equal_work_table() {
+    const std::string root = MORTAR_SOURCE_DIR;
+    const std::pair<const char*, std::string> shaders[] = {
+        {"flat", root + "/bench/shaders/equal_work/flat.sl"},     {"brick", root + "/bench/shaders/equal_work/brick.sl"},
+        {"wood", root + "/bench/shaders/equal_work/wood.sl"},     {"marble", root + "/bench/shaders/equal_work/marble.sl"},
+        {"fractalsum", root + "/shaders/fractalsum.sl"},          {"wood_noise", root + "/shaders/wood_noise.sl"}};
+    std::string error;
+    std::vector<std::string> targets = mortar::simd::available_targets();
+    std::printf("\nequal-work shaders, ns per point, one thread (medians of 3; best = %s)\n", targets.back().c_str());
+    std::printf("%-12s %10s %10s %8s\n", "shader", "scalar", "best", "ratio");
+    for (const auto& [name, path] : shaders) {
+        const mortar::bc::Program prog = compile(path);
+        mortar::simd::use_target("scalar", error);
+        const double scalar = ns_per_point(prog, 3);
+        mortar::simd::use_target("best", error);
+        const double best = ns_per_point(prog, 3);
+        std::printf("%-12s %10.1f %10.1f %8.2f\n", name, scalar, best, scalar / best);
+    }
+}
+
 int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
@@ -126,6 +175,7 @@ int main(int argc, char** argv) {
                 kSide, kSide, n / points * 1e9, v / points * 1e9, g_native.size(), g_vm.size(), v / n,
                 static_cast<double>(g_instructions) / (points / 256), static_cast<double>(g_instructions) / points,
                 static_cast<double>(g_max_diff));
+    equal_work_table();
     benchmark::Shutdown();
     return 0;
 }

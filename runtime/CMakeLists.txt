@@ -9,9 +9,13 @@ add_library(mortar_runtime STATIC
   noise.cpp
   vm.cpp
   kernels.cpp
-  grid.cpp)
+  grid.cpp
+  simd.cpp
+  simd_noise.cpp)
 target_include_directories(mortar_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mortar_runtime PUBLIC mortar_bytecode glm::glm fmt::fmt)
+# Highway: the SIMD kernels, one source compiled for every target, chosen at run time.
+find_package(hwy REQUIRED)
+target_link_libraries(mortar_runtime PUBLIC mortar_bytecode glm::glm fmt::fmt PRIVATE hwy::hwy)
 
 # The renderer (no image files: those are image_io's).
 add_library(mortar_render STATIC render/render.cpp)

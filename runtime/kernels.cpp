@@ -14,6 +14,7 @@
 #include "runtime/hash.h"
 #include "runtime/lighting.h"
 #include "runtime/noise.h"
+#include "runtime/simd.h"
 #include "runtime/vm_internal.h"
 
 namespace mortar::vmi {
@@ -132,8 +133,43 @@ template <float (*F)(const float*, const float*), int D, bool Periodic, bool Tri
     if constexpr (Triple) return shaped<Vec3, &as_triple<F, D>, D, Periodic>(in);
     else return shaped<float, F, D, Periodic>(in);
 }
+// The lecture's gradient noise through the SIMD kernel (runtime/simd_noise.cpp), for a varying
+// result: each component into a scratch run of lanes, then into the destination (only the running
+// lanes when the grid is masked). The kernel's bits are the scalar function's.
+template <int D, bool Signed, bool Triple> void k_gradient_simd(Exec& x, const PInstr& in) {
+    simd::Coords at;
+    // Operand 1 is x, s or P; operand 2 is t or time. A uniform triple's components are adjacent.
+    const int first = D == 2 ? 1 : D;  // axes read from operand 1
+    for (int k = 0; k < first && k < 3; ++k) {
+        at.varying[k] = in.varying[1];
+        at.p[k] = in.p[1] + (in.varying[1] ? k * N : k);
+    }
+    if (D == 2 || D == 4) {
+        at.varying[D - 1] = in.varying[2];
+        at.p[D - 1] = in.p[2];
+    }
+    // A float result lane depends on the same lane of the inputs only, so an unmasked one may be
+    // written in place; a triple's first component must not overwrite a point it still reads.
+    constexpr int kComponents = Triple ? 3 : 1;
+    alignas(64) float lanes[kComponents][N];
+    const bool direct = x.full && !Triple;
+    for (int c = 0; c < kComponents; ++c) {
+        for (int k = 0; k < D; ++k) at.offset[k] = noise::kComponentOffset[c][k];
+        simd::gradient_noise(D, at, x.n, !Signed, direct ? in.p[0] : lanes[c]);
+    }
+    if (direct) return;
+    for (int c = 0; c < kComponents; ++c) {
+        float* d = in.p[0] + c * N;
+        if (x.full) std::memcpy(d, lanes[c], static_cast<size_t>(x.n) * sizeof(float));
+        else
+            for (int i = 0; i < x.n; ++i) d[i] = x.mask[i] ? lanes[c][i] : d[i];
+    }
+}
+
 template <int D, bool Signed, bool Periodic, bool Triple> Kernel noise_kernel(noise::Variant v, const PInstr& in) {
     using noise::Variant;
+    if constexpr (!Periodic)
+        if (v == Variant::Gradient && in.varying[0]) return &k_gradient_simd<D, Signed, Triple>;
     switch (v) {
     case Variant::Value: return lattice_kernel<&nz<Variant::Value, D, Signed>, D, Periodic, Triple>(in);
     case Variant::Improved: return lattice_kernel<&nz<Variant::Improved, D, Signed>, D, Periodic, Triple>(in);

@@ -418,6 +418,24 @@ template <class T, int D> T simplex_t(const T* p) noexcept {
 
 }  // namespace
 
+const Lattice& lattice() noexcept {
+    static const struct Built {
+        std::array<float, 4 * 2 * kSize> grad_of_perm[4];
+        Lattice lattice;
+        Built() {
+            const Tables& t = tables();
+            for (int d = 0; d < 4; ++d) {
+                for (size_t i = 0; i < 2 * kSize; ++i)
+                    for (size_t k = 0; k < 4; ++k)
+                        grad_of_perm[d][4 * i + k] = t.grad[d][static_cast<size_t>(t.perm[i])][k];
+                lattice.grad_of_perm[d] = grad_of_perm[d].data();
+            }
+            lattice.perm = t.perm.data();
+        }
+    } built;
+    return built.lattice;
+}
+
 template <int D> const float* lattice_gradient(const int* index) noexcept {
     const Tables& t = tables();
     int h = 0;

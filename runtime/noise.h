@@ -112,6 +112,17 @@ inline float noise4(const Vec3& v, float t) noexcept {
     return 0.5f + 0.5f * gradient<4>(p);
 }
 
+/// The gradient noise's tables, for the SIMD kernels (runtime/simd_noise.cpp), which must read the
+/// very values the scalar functions read: the permutation, doubled (512 entries), and for each
+/// dimension D = 1..4 the gradients at the permutation's entries, `grad_of_perm[D - 1][4 * i + k]`
+/// = component k of the gradient at hash perm[i], so that the last axis' lookup and its gradient's
+/// are one gather.
+struct Lattice {
+    const int32_t* perm;
+    const float* grad_of_perm[4];
+};
+const Lattice& lattice() noexcept;
+
 /// The offsets that decorrelate the components of a triple-valued noise.
 inline constexpr float kComponentOffset[3][4] = {
     {0.0f, 0.0f, 0.0f, 0.0f}, {31.416f, 77.13f, 13.7f, 5.9f}, {-57.7f, 11.3f, 91.1f, -23.4f}};

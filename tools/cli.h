@@ -8,6 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "runtime/simd.h"
+
 namespace mortar::tools {
 
 /// Parses argv. Returns -1 to go on, or the exit status to end with: 0 after --help or --version,
@@ -27,6 +29,25 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv, const CLI::O
                                                    : std::string();
     if (what.empty()) return -1;
     std::fprintf(stderr, "%s\nRun with --help for more information.\n", what.c_str());
+    return 2;
+}
+
+/// Adds --simd: the instruction set of the SIMD kernels (the environment variable MORTAR_SIMD when
+/// the option is not given; the best the machine has when neither is).
+inline void add_simd_option(CLI::App& app, std::string& target) {
+    app.add_option("--simd", target,
+                   "the SIMD kernels' instruction set: scalar, sse4, avx2, avx512 or best (the default, or "
+                   "MORTAR_SIMD); every one gives the same bits")
+        ->check(CLI::IsMember({"scalar", "sse4", "avx2", "avx512", "best"}));
+}
+
+/// Puts --simd (or MORTAR_SIMD) into effect. Returns -1 to go on, or 2 after saying on stderr
+/// that the machine cannot run the target asked for.
+inline int apply_simd_option(const std::string& target) {
+    std::string error;
+    bool ok = target.empty() ? simd::use_target_from_environment(error) : simd::use_target(target, error);
+    if (ok) return -1;
+    std::fprintf(stderr, "error: %s\n", error.c_str());
     return 2;
 }
 

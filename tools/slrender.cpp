@@ -10,6 +10,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "tools/cli.h"
+
 #include "runtime/render/image_io.h"
 #include "runtime/render/render.h"
 #include "tools/interrupt.h"
@@ -122,11 +124,14 @@ int main(int argc, char** argv) {
     app.add_flag("--watch", watch, "render, then render again each time the shader file or a file it #includes changes, "
                                    "until Ctrl-C; a failed compile or render keeps the last good image")
         ->excludes(serve);
+    std::string simd_target;
+    tools::add_simd_option(app, simd_target);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : 2;
     }
+    if (int status = tools::apply_simd_option(simd_target); status >= 0) return status;
     if (serve->count())
         return tools::serve({.shader = shader, .includes = includes, .port = serve_port,
                              .threads = app.count("--threads") ? threads : 0});

@@ -63,7 +63,10 @@ int main(int argc, char** argv) {
     app.add_option("--noise", noise_name, "the noise behind noise(), snoise() and pnoise(): gradient, value, improved or simplex")
         ->check(CLI::IsMember({"gradient", "value", "improved", "simplex"}));
     app.add_option("-I", includes, "#include search path for a .sl file")->type_name("DIR")->allow_extra_args(false);
+    std::string simd_target;
+    mortar::tools::add_simd_option(app, simd_target);
     if (int status = mortar::tools::parse_command_line(app, argc, argv, file); status >= 0) return status;
+    if (int status = mortar::tools::apply_simd_option(simd_target); status >= 0) return status;
     mortar::bc::Program prog;
     std::string error;
     if (!mortar::tools::load_shader(input, includes, prog, error)) {

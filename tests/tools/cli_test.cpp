@@ -69,6 +69,28 @@ TEST(CommandLine, UsageErrorsExitTwoWithAMessageOnStderr) {
     EXPECT_NE(err, "");
 }
 
+// --simd and MORTAR_SIMD: a name that is no target is a usage error; every target gives the
+// same numbers (slrun prints them to 9 digits).
+TEST(CommandLine, TheSimdTargetIsChosenByOptionOrEnvironmentAndGivesTheSameResults) {
+    TempDir dir;
+    std::string shader = dir.write("n.sl", "surface n() { Ci = color noise(point(u * 9, v * 7, 0.5)); }\n");
+    for (const std::string& tool : {std::string("slrun"), "slrender -o " + dir.file("x.png")}) {
+        std::string out, err;
+        EXPECT_EQ(run(kBin + "/" + tool + " " + shader + " --simd mmx", &out, &err), 2) << tool;
+        EXPECT_NE(err.find("--simd"), std::string::npos) << tool << err;
+        EXPECT_EQ(run("MORTAR_SIMD=mmx " + kBin + "/" + tool + " " + shader, &out, &err), 2) << tool;
+        EXPECT_EQ(err, "error: MORTAR_SIMD: unknown SIMD target 'mmx' (scalar, sse4, avx2, avx512 or best)\n") << tool;
+    }
+    std::string scalar, best, env, err;
+    const std::string args = " " + shader + " --grid 19 11 --print Ci";
+    ASSERT_EQ(run(kBin + "/slrun" + args + " --simd scalar", &scalar, &err), 0) << err;
+    ASSERT_EQ(run(kBin + "/slrun" + args + " --simd best", &best, &err), 0) << err;
+    ASSERT_EQ(run("MORTAR_SIMD=scalar " + kBin + "/slrun" + args, &env, &err), 0) << err;
+    EXPECT_GT(scalar.size(), 19u * 11u * 3u);
+    EXPECT_EQ(best, scalar);
+    EXPECT_EQ(env, scalar);
+}
+
 TEST(CommandLine, ShaderErrorsExitOneWithDiagnosticsOnStderr) {
     TempDir dir;
     std::string bad = dir.write("bad.sl", "surface bad() { Ci = nope; }\n");

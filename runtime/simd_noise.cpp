@@ -1,0 +1,165 @@
+// The noise family as SIMD kernels: the lecture's gradient noise over whole vectors of lanes, its
+// tables read with gathers. Compiled once per target by Highway (foreach_target.h); each step is
+// the scalar function's (runtime/noise.cpp) in the same order, with no fused multiply-add, so every
+// target gives the scalar function's bits.
+#ifndef HWY_COMPILE_ALL_ATTAINABLE
+#define HWY_COMPILE_ALL_ATTAINABLE
+#endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "runtime/simd_noise.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "runtime/noise.h"
+#include "runtime/simd.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace mortar::simd::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+using DF = hn::ScalableTag<float>;
+using DI = hn::RebindToSigned<DF>;
+using VF = hn::Vec<DF>;
+using VI = hn::Vec<DI>;
+
+// omega(t) = 2|t|^3 - 3|t|^2 + 1 on [-1, 1], 0 outside, as ((2a - 3) a) a + 1.
+HWY_INLINE VF omega(DF d, VF t) {
+    const VF a = hn::Abs(t);
+    const VF r = hn::Add(hn::Mul(hn::Mul(hn::Sub(hn::Mul(hn::Set(d, 2.0f), a), hn::Set(d, 3.0f)), a), a), hn::Set(d, 1.0f));
+    return hn::IfThenElseZero(hn::Lt(a, hn::Set(d, 1.0f)), r);
+}
+
+// One axis of a cell: x made finite (NaN and infinities count as 0), its lattice floor, the
+// table index of that plane (the lattice wraps every 256) and of the next.
+//  - floor: below 2^23 through int32 truncation (exact); above, every float is whole already.
+//    This is the scalar lattice_floor's result, with its sign of zero (floor(-0) is +0 there).
+//  - index: the low 8 bits of the whole number. Below 2^31 an int32's; at or above 2^31 a float
+//    is a multiple of 2^8, so 0, which is what the scalar int64 and fmod paths give as well.
+struct Axis {
+    VF frac;
+    VI lo, hi;
+};
+HWY_INLINE Axis axis(DF d, DI di, VF x) {
+    x = hn::IfThenElseZero(hn::IsFinite(x), x);
+    const VF ax = hn::Abs(x);
+    VF t = hn::ConvertTo(d, hn::ConvertTo(di, hn::IfThenElseZero(hn::Lt(ax, hn::Set(d, 8388608.0f)), x)));
+    t = hn::Sub(t, hn::IfThenElseZero(hn::Gt(t, x), hn::Set(d, 1.0f)));
+    const VF b = hn::IfThenElse(hn::Lt(ax, hn::Set(d, 8388608.0f)), t, x);
+    const auto in_int = hn::RebindMask(di, hn::Lt(hn::Abs(b), hn::Set(d, 2147483648.0f)));
+    const VF b_small = hn::IfThenElseZero(hn::Lt(hn::Abs(b), hn::Set(d, 2147483648.0f)), b);
+    const VI mask255 = hn::Set(di, 255);
+    Axis a;
+    a.lo = hn::IfThenElseZero(in_int, hn::And(hn::ConvertTo(di, b_small), mask255));
+    a.hi = hn::And(hn::Add(a.lo, hn::Set(di, 1)), mask255);
+    a.frac = hn::Sub(x, b);
+    return a;
+}
+
+// Signed gradient noise of D dimensions at the points x[0..D-1].
+template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::Lattice& t) {
+    Axis ax[D];
+    VF off[D][2], w[D][2];
+    for (int k = 0; k < D; ++k) {
+        ax[k] = axis(d, di, x[k]);
+        off[k][0] = ax[k].frac;
+        off[k][1] = hn::Sub(ax[k].frac, hn::Set(d, 1.0f));
+        w[k][0] = omega(d, off[k][0]);
+        w[k][1] = omega(d, off[k][1]);
+    }
+    // The corner hashes perm[i0 + perm[i1 + perm[i2 ...]]], the last axis innermost, as a tree
+    // (noise.cpp's corner_hashes) down to axis 1; axis 0's lookup is fused with the gradient's.
+    constexpr int kHigh = 1 << (D - 1);
+    VI h[kHigh];
+    h[0] = hn::Zero(di);
+    int count = 1;
+    for (int k = D - 1; k >= 1; --k) {
+        for (int c = count - 1; c >= 0; --c) {
+            const VI hc = h[c];
+            h[2 * c + 1] = hn::GatherIndex(di, t.perm, hn::Add(ax[k].hi, hc));
+            h[2 * c] = hn::GatherIndex(di, t.perm, hn::Add(ax[k].lo, hc));
+        }
+        count *= 2;
+    }
+    const float* grad = t.grad_of_perm[D - 1];
+    VF sum = hn::Zero(d);
+    for (int high = 0; high < kHigh; ++high) {
+        for (int bit0 = 0; bit0 < 2; ++bit0) {
+            const int c = 2 * high + bit0;  // corner c has bit k set when it is the far end on axis k
+            const VI at = hn::ShiftLeft<2>(hn::Add(bit0 ? ax[0].hi : ax[0].lo, h[high]));
+            VF weight = hn::Set(d, 1.0f), dot = hn::Zero(d);
+            for (int k = 0; k < D; ++k) {
+                const int b = (c >> k) & 1;
+                const VF g = hn::GatherIndex(d, grad, hn::Add(at, hn::Set(di, k)));
+                weight = hn::Mul(weight, w[k][b]);
+                dot = hn::Add(dot, hn::Mul(g, off[k][b]));
+            }
+            sum = hn::Add(sum, hn::Mul(weight, dot));
+        }
+    }
+    return sum;
+}
+
+template <int D> void gradient_lanes(const Coords& at, int n, bool unit, float* out) {
+    const DF d;
+    const DI di;
+    const noise::Lattice& t = noise::lattice();
+    const int L = static_cast<int>(hn::Lanes(d));
+    auto finish = [&](VF s) {
+        if (!unit) return s;
+        // noise::to_unit: clamp(0.5 + 0.5 s, 0, 1).
+        const VF r = hn::Add(hn::Set(d, 0.5f), hn::Mul(hn::Set(d, 0.5f), s));
+        return hn::Min(hn::Max(r, hn::Zero(d)), hn::Set(d, 1.0f));
+    };
+    auto coord = [&](int k, const float* lanes) {
+        return hn::Add(lanes ? hn::LoadU(d, lanes) : hn::Set(d, at.p[k][0]), hn::Set(d, at.offset[k]));
+    };
+    int i = 0;
+    for (; i + L <= n; i += L) {
+        VF x[D];
+        for (int k = 0; k < D; ++k) x[k] = coord(k, at.varying[k] ? at.p[k] + i : nullptr);
+        hn::StoreU(finish(gradient<D>(d, di, x, t)), d, out + i);
+    }
+    if (i < n) {
+        // The last, partial vector through a padded copy, so nothing past lane n is read or written.
+        constexpr size_t kMax = HWY_MAX_BYTES / sizeof(float);
+        HWY_ALIGN float in[4][kMax];
+        HWY_ALIGN float res[kMax];
+        const int rest = n - i;
+        VF x[D];
+        for (int k = 0; k < D; ++k) {
+            std::fill(in[k], in[k] + L, 0.0f);
+            if (at.varying[k]) std::memcpy(in[k], at.p[k] + i, static_cast<size_t>(rest) * sizeof(float));
+            x[k] = coord(k, at.varying[k] ? in[k] : nullptr);
+        }
+        hn::Store(finish(gradient<D>(d, di, x, t)), d, res);
+        std::memcpy(out + i, res, static_cast<size_t>(rest) * sizeof(float));
+    }
+}
+
+void GradientNoise(int dims, const Coords& at, int n, bool unit, float* out) {
+    switch (dims) {
+    case 1: gradient_lanes<1>(at, n, unit, out); break;
+    case 2: gradient_lanes<2>(at, n, unit, out); break;
+    case 3: gradient_lanes<3>(at, n, unit, out); break;
+    default: gradient_lanes<4>(at, n, unit, out); break;
+    }
+}
+
+}  // namespace mortar::simd::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace mortar::simd {
+
+HWY_EXPORT(GradientNoise);
+
+void gradient_noise(int dims, const Coords& at, int n, bool unit, float* out) {
+    if (n > 0) HWY_DYNAMIC_DISPATCH(GradientNoise)(dims, at, n, unit, out);
+}
+
+}  // namespace mortar::simd
+#endif
