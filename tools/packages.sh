@@ -17,8 +17,10 @@ mortar_node_packages=(nodejs npm)
 # The documentation's scripts (docs/*.sh: oiiotool and a font for the labels), the study's charts
 # (bench/study/run.sh) and the README's examples (the Slurm recipe's bc).
 mortar_doc_packages=(openimageio-tools fonts-dejavu-core python3 python3-matplotlib bc)
+# The farm test (tests/farm/run.sh): a one-node Slurm cluster that runs the README's job array.
+mortar_farm_packages=(slurmctld slurmd munge)
 mortar_all_packages=("${mortar_packages[@]}" "${mortar_ci_packages[@]}" "${mortar_node_packages[@]}"
-                     "${mortar_doc_packages[@]}")
+                     "${mortar_doc_packages[@]}" "${mortar_farm_packages[@]}")
 
 install_missing() {
     local missing=() p sudo=""
