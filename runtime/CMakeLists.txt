@@ -13,9 +13,11 @@ add_library(mortar_runtime STATIC
   simd.cpp
   simd_noise.cpp)
 target_include_directories(mortar_runtime PUBLIC ${PROJECT_SOURCE_DIR})
-# Highway: the SIMD kernels, one source compiled for every target, chosen at run time.
+# Highway's headers: the SIMD kernels, one source compiled for every target. runtime/simd.cpp
+# chooses the target, so no program links Highway's library.
 find_package(hwy REQUIRED)
-target_link_libraries(mortar_runtime PUBLIC mortar_bytecode glm::glm fmt::fmt PRIVATE hwy::hwy)
+target_include_directories(mortar_runtime PRIVATE $<TARGET_PROPERTY:hwy::hwy,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(mortar_runtime PUBLIC mortar_bytecode glm::glm fmt::fmt)
 
 # The renderer (no image files: those are image_io's).
 add_library(mortar_render STATIC render/render.cpp)

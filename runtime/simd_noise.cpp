@@ -2,9 +2,11 @@
 // tables read with gathers. Compiled once per target by Highway (foreach_target.h); each step is
 // the scalar function's (runtime/noise.cpp) in the same order, with no fused multiply-add, so every
 // target gives the scalar function's bits.
+// Every target, the portable scalar one too, less SSSE3: the ones simd_internal.h's tables name.
 #ifndef HWY_COMPILE_ALL_ATTAINABLE
 #define HWY_COMPILE_ALL_ATTAINABLE
 #endif
+#define HWY_DISABLED_TARGETS HWY_SSSE3
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "runtime/simd_noise.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -16,6 +18,7 @@
 
 #include "runtime/noise.h"
 #include "runtime/simd.h"
+#include "runtime/simd_internal.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace mortar::simd::HWY_NAMESPACE {
@@ -59,6 +62,43 @@ HWY_INLINE Axis axis(DF d, DI di, VF x) {
     return a;
 }
 
+// The gradients of D components at table rows `at` (float offsets of 4-float rows), one vector
+// per component. Each lane's row is one 128-bit load; the rows are then transposed block by block
+// (four lanes a block), which is cheaper than a gather per component on the machines measured.
+template <int D> HWY_INLINE void fetch_gradients(DF d, const float* grad, VI at, VF* g) {
+#if HWY_TARGET == HWY_SCALAR
+    // One lane, and no shuffles: a gather per component.
+    for (int k = 0; k < D; ++k) g[k] = hn::GatherIndex(d, grad, hn::Add(at, hn::Set(DI(), k)));
+#else
+    const hn::CappedTag<float, 4> d4;
+    HWY_ALIGN int32_t ix[HWY_MAX_BYTES / sizeof(float)];
+    hn::Store(at, DI(), ix);
+    auto row = [&](int lane) { return hn::LoadU(d4, grad + ix[lane]); };
+    // Vector `which` holds, in block j, the row of lane 4j + which.
+    auto rows = [&](int which) -> VF {
+        constexpr size_t kLanes = HWY_MAX_BYTES / sizeof(float);
+        if constexpr (kLanes <= 4) {
+            return row(which);
+        } else if constexpr (kLanes == 8) {
+            return hn::Combine(d, row(4 + which), row(which));
+        } else {
+            const hn::Half<DF> d8;
+            return hn::Combine(d, hn::Combine(d8, row(12 + which), row(8 + which)), hn::Combine(d8, row(4 + which), row(which)));
+        }
+    };
+    const VF a = rows(0), b = rows(1), c = rows(2), e = rows(3);
+    const hn::Repartition<double, DF> dd;
+    const auto lo_ab = hn::BitCast(dd, hn::InterleaveLower(d, a, b)), lo_ce = hn::BitCast(dd, hn::InterleaveLower(d, c, e));
+    g[0] = hn::BitCast(d, hn::InterleaveLower(dd, lo_ab, lo_ce));
+    if constexpr (D > 1) g[1] = hn::BitCast(d, hn::InterleaveUpper(dd, lo_ab, lo_ce));
+    if constexpr (D > 2) {
+        const auto hi_ab = hn::BitCast(dd, hn::InterleaveUpper(d, a, b)), hi_ce = hn::BitCast(dd, hn::InterleaveUpper(d, c, e));
+        g[2] = hn::BitCast(d, hn::InterleaveLower(dd, hi_ab, hi_ce));
+        if constexpr (D > 3) g[3] = hn::BitCast(d, hn::InterleaveUpper(dd, hi_ab, hi_ce));
+    }
+#endif
+}
+
 // Signed gradient noise of D dimensions at the points x[0..D-1].
 template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::Lattice& t) {
     Axis ax[D];
@@ -90,12 +130,13 @@ template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::L
         for (int bit0 = 0; bit0 < 2; ++bit0) {
             const int c = 2 * high + bit0;  // corner c has bit k set when it is the far end on axis k
             const VI at = hn::ShiftLeft<2>(hn::Add(bit0 ? ax[0].hi : ax[0].lo, h[high]));
+            VF g[D];
+            fetch_gradients<D>(d, grad, at, g);
             VF weight = hn::Set(d, 1.0f), dot = hn::Zero(d);
             for (int k = 0; k < D; ++k) {
                 const int b = (c >> k) & 1;
-                const VF g = hn::GatherIndex(d, grad, hn::Add(at, hn::Set(di, k)));
                 weight = hn::Mul(weight, w[k][b]);
-                dot = hn::Add(dot, hn::Mul(g, off[k][b]));
+                dot = hn::Add(dot, hn::Mul(g[k], off[k][b]));
             }
             sum = hn::Add(sum, hn::Mul(weight, dot));
         }
@@ -155,10 +196,10 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace mortar::simd {
 
-HWY_EXPORT(GradientNoise);
-
 void gradient_noise(int dims, const Coords& at, int n, bool unit, float* out) {
-    if (n > 0) HWY_DYNAMIC_DISPATCH(GradientNoise)(dims, at, n, unit, out);
+    using Fn = void (*)(int, const Coords&, int, bool, float*);
+    static constexpr Fn kTable[kTargets] = MORTAR_SIMD_TABLE(GradientNoise);
+    if (n > 0) kTable[target_index()](dims, at, n, unit, out);
 }
 
 }  // namespace mortar::simd
