@@ -99,6 +99,20 @@ template <int D> HWY_INLINE void fetch_gradients(DF d, const float* grad, VI at,
 #endif
 }
 
+// table[index] per lane: element by element through memory, which beats a gather instruction on
+// the machines measured.
+HWY_INLINE VI lookup(DI di, const int32_t* table, VI index) {
+#if HWY_TARGET == HWY_SCALAR
+    return hn::GatherIndex(di, table, index);
+#else
+    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(int32_t);
+    HWY_ALIGN int32_t ix[kMax], out[kMax];
+    hn::Store(index, di, ix);
+    for (size_t i = 0; i < hn::Lanes(di); ++i) out[i] = table[ix[i]];
+    return hn::Load(di, out);
+#endif
+}
+
 // Signed gradient noise of D dimensions at the points x[0..D-1].
 template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::Lattice& t) {
     Axis ax[D];
@@ -119,8 +133,8 @@ template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::L
     for (int k = D - 1; k >= 1; --k) {
         for (int c = count - 1; c >= 0; --c) {
             const VI hc = h[c];
-            h[2 * c + 1] = hn::GatherIndex(di, t.perm, hn::Add(ax[k].hi, hc));
-            h[2 * c] = hn::GatherIndex(di, t.perm, hn::Add(ax[k].lo, hc));
+            h[2 * c + 1] = lookup(di, t.perm, hn::Add(ax[k].hi, hc));
+            h[2 * c] = lookup(di, t.perm, hn::Add(ax[k].lo, hc));
         }
         count *= 2;
     }
