@@ -619,7 +619,15 @@ void Preprocessor::do_include(const std::vector<Token>& raw) {
         for (const auto& d : m_options.include_dirs) candidates.push_back((fs::path(d) / name).string());
     }
     std::error_code ec;
+    std::string refused;
     for (const auto& c : candidates) {
+        if (m_options.include_policy) {
+            std::string why = m_options.include_policy(name, c);
+            if (!why.empty()) {
+                if (refused.empty()) refused = std::move(why);
+                continue;
+            }
+        }
         if (!fs::is_regular_file(c, ec)) continue;
         std::string canonical = fs::weakly_canonical(c, ec).string();
         if (m_pragma_once.count(canonical)) return;
@@ -630,6 +638,10 @@ void Preprocessor::do_include(const std::vector<Token>& raw) {
             return;
         }
         push_file(c, canonical, where);
+        return;
+    }
+    if (!refused.empty()) {
+        m_diags.error(where, fmt::format("#include \"{}\": {}", name, refused));
         return;
     }
     m_diags.error(where, fmt::format("'{}' file not found", name));

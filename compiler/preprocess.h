@@ -1,6 +1,7 @@
 // The C-style preprocessor: directives, macro expansion and includes over the lexer's tokens.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +15,12 @@ struct PreprocessOptions {
     std::vector<std::string> include_dirs;  // searched after the including file's folder (-I)
     /// Command-line macros (-D NAME[=VALUE]); a missing value means "1".
     std::vector<std::pair<std::string, std::string>> defines;
+    /// Asked before an #include looks at a file: `name` as written, `path` one place it may be
+    /// (the name joined to a search folder, or the name itself when absolute). An empty answer
+    /// lets the path be tried; any other says why not, and the path is then neither opened nor
+    /// checked for existence. When no other place holds the file, the diagnostic is
+    /// `#include "NAME": ANSWER`. Unset (slc, slrender): every path may be tried.
+    std::function<std::string(const std::string& name, const std::string& path)> include_policy;
 };
 
 /// Limits that keep hostile input from hanging the compiler or exhausting memory.
