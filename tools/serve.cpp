@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <regex>
@@ -19,6 +21,7 @@
 
 #include "compiler/frontend.h"
 #include "compiler/preprocess.h"
+#include "runtime/render/cube_map.h"
 #include "runtime/render/image_io.h"
 #include "runtime/render/render.h"
 #include "runtime/vm.h"
@@ -61,6 +64,176 @@ const char* severity_name(Severity s) {
     return s == Severity::Error ? "error" : s == Severity::Warning ? "warning" : "note";
 }
 
+namespace fs = std::filesystem;
+
+constexpr const char* kOutside = "outside the folders this preview may read";
+
+// Whether `p` is `root` or lies under it; both canonical, compared component by component so
+// that /a/bc is not taken to be inside /a/b.
+bool within(const fs::path& p, const fs::path& root) {
+    return std::mismatch(root.begin(), root.end(), p.begin(), p.end()).first == root.end();
+}
+
+// The folders whose files a shader sent by the page may reach, through #include and texture
+// names: the served shader's folder and the -I folders. Paths are resolved (symlinks followed,
+// `..` applied) before they are compared, so neither can step out; absolute names are refused
+// outright, and a refused path is never opened or even looked for.
+class Confinement {
+public:
+    explicit Confinement(const std::vector<std::string>& folders) {
+        for (const std::string& f : folders) {
+            std::error_code ec;
+            fs::path c = fs::weakly_canonical(fs::absolute(f, ec), ec);
+            if (!c.has_filename()) c = c.parent_path();  // "dir/" has an empty last component
+            if (!ec && std::find(m_roots.begin(), m_roots.end(), c) == m_roots.end()) m_roots.push_back(c);
+        }
+    }
+
+    const std::vector<fs::path>& roots() const { return m_roots; }
+
+    /// Why a name given by the page may not be read (empty: it may be looked for).
+    std::string check_name(std::string_view name) const {
+        if (name.find('\0') != std::string_view::npos) return "a file name cannot hold a NUL character";
+        if (fs::path(name).is_absolute()) return refusal();
+        return {};
+    }
+
+    /// Why `path` may not be read (empty: it may); relative paths are taken from the current folder,
+    /// as opening them would.
+    std::string check_path(const fs::path& path) const {
+        std::error_code ec;
+        fs::path c = fs::weakly_canonical(fs::absolute(path, ec), ec);
+        if (ec) return refusal();
+        for (const fs::path& root : m_roots)
+            if (within(c, root)) return {};
+        return refusal();
+    }
+
+    /// The preprocessor's include policy.
+    std::string include_policy(const std::string& name, const std::string& path) const {
+        std::string why = check_name(name);
+        return why.empty() ? check_path(path) : why;
+    }
+
+    /// The file a texture name stands for: the first of the folders holding it (every face of a
+    /// `%s` cube map inside them), as a canonical path; false with `why` otherwise. A name that
+    /// resolves outside from any folder is refused, like an include.
+    bool resolve_texture(std::string_view name, std::string& path, std::string& why) const {
+        why = check_name(name);
+        if (!why.empty()) return false;
+        bool refused = false;
+        for (const fs::path& root : m_roots) {
+            const fs::path candidate = root / std::string(name);
+            std::vector<fs::path> files;
+            const std::string text = candidate.string();
+            if (size_t at = text.find("%s"); at != std::string::npos) {
+                for (const char* face : render::kCubeFaceSuffix)
+                    files.emplace_back(std::string(text).replace(at, 2, face));
+            } else {
+                files.push_back(candidate);
+            }
+            bool ok = true;
+            for (const fs::path& f : files) ok = ok && check_path(f).empty();
+            if (!ok) {
+                refused = true;
+                continue;
+            }
+            std::error_code ec;
+            if (!fs::is_regular_file(files[0], ec)) continue;
+            path = fs::weakly_canonical(candidate, ec).string();
+            if (!ec) return true;
+        }
+        // As for includes: a place refused outranks places where the file is not.
+        why = refused || m_roots.empty() ? refusal() : "no such file in the folders this preview may read";
+        return false;
+    }
+
+private:
+    std::string refusal() const {
+        return m_roots.empty() ? std::string(kOutside) + " (it may read none: serve a .sl file or give -I DIR)"
+                               : std::string(kOutside);
+    }
+
+    std::vector<fs::path> m_roots;
+};
+
+// The texture reader for the page's shaders: names pass through the confinement first (each
+// resolved once per render), except the environment map the owner named on the command line.
+class ConfinedTextures : public TextureSource {
+public:
+    ConfinedTextures(const TextureSource& files, const Confinement& folders, const std::string& sky)
+        : m_files(files), m_folders(folders), m_sky(sky) {}
+
+    bool texture(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at,
+                 float* out, std::string& error) const override {
+        std::string path;
+        return resolve(file, path, error) && m_files.texture(path, o, channels, n, at, out, error);
+    }
+    bool environment(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at,
+                     float* out, std::string& error) const override {
+        std::string path;
+        return resolve(file, path, error) && m_files.environment(path, o, channels, n, at, out, error);
+    }
+    bool info(std::string_view file, std::string_view name, TextureInfo& out) const override {
+        std::string path, error;
+        return resolve(file, path, error) && m_files.info(path, name, out);
+    }
+
+private:
+    bool resolve(std::string_view file, std::string& path, std::string& error) const {
+        if (!m_sky.empty() && file == m_sky) {
+            path = m_sky;
+            return true;
+        }
+        std::lock_guard<std::mutex> lock(m_mutex);
+        auto it = m_seen.find(std::string(file));
+        if (it == m_seen.end()) {
+            Resolved r;
+            r.ok = m_folders.resolve_texture(file, r.path, r.why);
+            it = m_seen.emplace(std::string(file), std::move(r)).first;
+        }
+        if (!it->second.ok) {
+            error = it->second.why;
+            return false;
+        }
+        path = it->second.path;
+        return true;
+    }
+
+    struct Resolved {
+        bool ok = false;
+        std::string path, why;
+    };
+    const TextureSource& m_files;
+    const Confinement& m_folders;
+    const std::string& m_sky;
+    mutable std::mutex m_mutex;
+    mutable std::map<std::string, Resolved> m_seen;  // guarded by m_mutex
+};
+
+// 128 bits from the kernel's random source as hex digits, so that only whoever reads slrender's
+// output (the owner) can use the preview.
+bool make_token(std::string& token, std::string& error) {
+    unsigned char bytes[ServeLimits::kTokenBytes];
+    std::ifstream in("/dev/urandom", std::ios::binary);
+    if (!in.read(reinterpret_cast<char*>(bytes), sizeof bytes)) {
+        error = "cannot read /dev/urandom for the preview's access token";
+        return false;
+    }
+    token.clear();
+    for (unsigned char b : bytes) token += fmt::format("{:02x}", b);
+    return true;
+}
+
+// Compares in time that does not depend on where the two differ, so the answer's timing cannot
+// reveal the token digit by digit. The length is no secret (every token has the same).
+bool same_token(std::string_view given, std::string_view token) {
+    if (given.size() != token.size()) return false;
+    unsigned char diff = 0;
+    for (size_t i = 0; i < token.size(); ++i) diff |= static_cast<unsigned char>(given[i] ^ token[i]);
+    return diff == 0;
+}
+
 // A shader's compile, kept while the source stays the same (slider moves only re-render).
 struct Compiled {
     std::string source;
@@ -70,10 +243,24 @@ struct Compiled {
     json params = json::array();
 };
 
-json diagnostic_json(const SourceManager& sm, Severity severity, SourceLoc loc, const std::string& message) {
+// The page's text is compiled as if it sat in the served folder (`path`), so its includes are
+// looked for there and not in the server's working folder; the page knows it by its name alone.
+struct SourceName {
+    std::string name, path;
+    std::string shown(const std::string& p) const { return p == path ? name : p; }
+    /// `text` (a run-time message) with the path written as the name.
+    std::string in_text(std::string text) const {
+        for (size_t at = 0; path != name && (at = text.find(path, at)) != std::string::npos; at += name.size())
+            text.replace(at, path.size(), name);
+        return text;
+    }
+};
+
+json diagnostic_json(const SourceManager& sm, const SourceName& source, Severity severity, SourceLoc loc,
+                     const std::string& message) {
     SourceLoc u = sm.user_loc(loc);
     json d = {{"severity", severity_name(severity)}, {"message", message}, {"line", u.valid() ? u.line : 0},
-              {"column", u.valid() ? u.column : 0}, {"file", u.valid() ? sm.file(u.file).path : ""}};
+              {"column", u.valid() ? u.column : 0}, {"file", u.valid() ? source.shown(sm.file(u.file).path) : ""}};
     return d;
 }
 
@@ -125,23 +312,27 @@ json param_json(const bc::Program& prog, const bc::Param& p, Vm* vm) {
     return j;
 }
 
-Compiled compile(const std::string& file, const std::string& source, const std::vector<std::string>& includes) {
+Compiled compile(const SourceName& file, const std::string& source, const std::vector<std::string>& includes,
+                 const Confinement& folders) {
     Compiled c;
     c.source = source;
     FrontEnd fe;
     PreprocessOptions pp;
     pp.include_dirs = includes;
-    c.ok = fe.run_text(file, source, pp) && fe.generate(c.program);
+    pp.include_policy = [&folders](const std::string& name, const std::string& path) {
+        return folders.include_policy(name, path);
+    };
+    c.ok = fe.run_text(file.path, source, pp) && fe.generate(c.program);
     for (const Diagnostic& d : fe.diags.all()) {
-        json j = diagnostic_json(fe.sources, d.severity, d.loc, d.message);
+        json j = diagnostic_json(fe.sources, file, d.severity, d.loc, d.message);
         json notes = json::array();
-        for (const Note& n : d.notes) notes.push_back(diagnostic_json(fe.sources, Severity::Note, n.loc, n.message));
+        for (const Note& n : d.notes) notes.push_back(diagnostic_json(fe.sources, file, Severity::Note, n.loc, n.message));
         j["notes"] = notes;
         c.diagnostics.push_back(j);
     }
     if (c.ok && c.program.kind != bc::ShaderKind::Surface) {
         c.ok = false;
-        c.diagnostics.push_back({{"severity", "error"}, {"line", 0}, {"column", 0}, {"file", file},
+        c.diagnostics.push_back({{"severity", "error"}, {"line", 0}, {"column", 0}, {"file", file.name},
                                  {"notes", json::array()},
                                  {"message", fmt::format("the preview renders surface shaders; this is a {} shader",
                                                          bc::shader_kind_name(c.program.kind))}});
@@ -285,11 +476,37 @@ void apply_values(const json& values, render::ShaderInstance& s, json& warnings)
 // for it to stop, which takes at most one grid per thread.
 class Preview {
 public:
-    Preview(std::string file, std::vector<std::string> includes, int threads)
-        : m_file(std::move(file)), m_includes(std::move(includes)), m_threads(threads),
-          m_textures(render::make_texture_source()) {}
+    Preview(std::string file, std::vector<std::string> includes, int threads, const ServeOptions& scene,
+            const Confinement& folders)
+        : m_file(std::move(file)), m_includes(std::move(includes)), m_threads(threads), m_folders(folders),
+          m_source_name{m_file, folders.roots().empty() ? m_file : (folders.roots()[0] / m_file).string()},
+          m_textures(render::make_texture_source()), m_lights(scene.lights), m_displacement(scene.displacement),
+          m_environment(scene.environment), m_camera(scene.camera) {
+        const render::RenderOptions defaults;
+        std::copy(defaults.background, defaults.background + 3, m_background);
+        if (scene.background) std::copy(scene.background->begin(), scene.background->end(), m_background);
+    }
 
+    /// What the page is told of the scene it previews.
+    json scene() const {
+        json lights = json::array();
+        for (const render::ShaderInstance& l : m_lights) lights.push_back(l.program.str(l.program.name));
+        json folders = json::array();
+        for (const fs::path& f : m_folders.roots()) folders.push_back(f.string());
+        const render::Camera& c = m_camera;
+        return {{"lights", lights},
+                {"displacement", m_displacement ? json(m_displacement->program.str(m_displacement->program.name)) : json()},
+                {"environment", m_environment.empty() ? json() : json(m_environment)},
+                {"camera", {c.position[0], c.position[1], c.position[2]}},
+                {"look_at", {c.look_at[0], c.look_at[1], c.look_at[2]}},
+                {"fov", c.fov},
+                {"background", {m_background[0], m_background[1], m_background[2]}},
+                {"folders", folders}};
+    }
+
+    /// slrender's default rig when no --light was given.
     bool load_lights(std::string& error) {
+        if (!m_lights.empty()) return true;
         // slrender's default rig: an ambient light and a distant light from the upper left.
         const char* rig[][3] = {{"ambientlight", "intensity=0.2", nullptr},
                                 {"distantlight", "from=-1,1.5,-2", "to=0,0,0"}};
@@ -328,7 +545,7 @@ public:
         if (mine->load()) return cancelled(out);
         auto tc = Clock::now();
         bool cached = m_compiled && m_compiled->source == req.source;
-        if (!cached) m_compiled = std::make_shared<Compiled>(compile(m_file, req.source, m_includes));
+        if (!cached) m_compiled = std::make_shared<Compiled>(compile(m_source_name, req.source, m_includes, m_folders));
         out["compile_cached"] = cached;
         const Compiled& c = *m_compiled;
         out["diagnostics"] = c.diagnostics;
@@ -351,7 +568,13 @@ public:
         opt.spp = req.spp;
         opt.object = req.object;
         opt.threads = m_threads;
-        opt.textures = m_textures.get();
+        // Resolved anew for each render, so a map saved since the last one is found.
+        const ConfinedTextures textures(*m_textures, m_folders, m_environment);
+        opt.textures = &textures;
+        opt.environment = m_environment;
+        if (m_displacement) opt.displacement = &*m_displacement;
+        opt.camera = m_camera;
+        std::copy(m_background, m_background + 3, opt.background);
         opt.instruction_budget = ServeLimits::kInstructionBudget;
         std::mutex print_mutex;
         std::string printed;
@@ -376,7 +599,8 @@ public:
         bool ok = render::render(surface, m_lights, opt, image, stats, error);
         out["render_ms"] = ms_since(tr);
         out["output"] = printed;
-        for (const std::string& w : stats.warnings) out["warnings"].push_back(w);
+        for (const std::string& w : stats.warnings) out["warnings"].push_back(m_source_name.in_text(w));
+        error = m_source_name.in_text(error);
         if (stats.nonfinite_samples)
             out["warnings"].push_back(fmt::format("{} samples came out NaN or infinite and were shaded black",
                                                   stats.nonfinite_samples));
@@ -426,8 +650,14 @@ private:
     std::string m_file;
     std::vector<std::string> m_includes;
     int m_threads;
+    const Confinement& m_folders;
+    SourceName m_source_name;
     std::unique_ptr<TextureSource> m_textures;
     std::vector<render::ShaderInstance> m_lights;
+    std::optional<render::ShaderInstance> m_displacement;
+    std::string m_environment;
+    render::Camera m_camera;
+    float m_background[3];
     std::mutex m_run_mutex;
     std::shared_ptr<Compiled> m_compiled;  // guarded by m_run_mutex
     std::mutex m_latest_mutex;
@@ -493,13 +723,25 @@ int serve(const ServeOptions& o) {
         std::fprintf(stderr, "error: %s\n", error.c_str());
         return 1;
     }
+    std::string token;
+    if (!make_token(token, error)) {
+        std::fprintf(stderr, "error: %s\n", error.c_str());
+        return 1;
+    }
     // The starting file's folder comes first, so its #includes resolve as they do for slrender.
     std::vector<std::string> includes;
     if (!o.shader.empty() && o.shader.find('/') != std::string::npos)
         includes.push_back(std::filesystem::path(o.shader).parent_path().string());
     includes.insert(includes.end(), o.includes.begin(), o.includes.end());
+    // The page reads files only from the served shader's folder and the -I folders (a shipped
+    // shader is served from memory and has no folder).
+    std::vector<std::string> readable = o.includes;
+    std::error_code ec;
+    if (!o.shader.empty() && std::filesystem::is_regular_file(o.shader, ec))
+        readable.insert(readable.begin(), std::filesystem::absolute(o.shader, ec).parent_path().string());
+    const Confinement folders(readable);
     int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    Preview preview(file, includes, threads);
+    Preview preview(file, includes, threads, o, folders);
     if (!preview.load_lights(error)) {
         std::fprintf(stderr, "error: the preview's lights do not load: %s\n", error.c_str());
         return 1;
@@ -520,6 +762,7 @@ int serve(const ServeOptions& o) {
     server.set_keep_alive_timeout(5);
     server.set_default_headers({{"Cache-Control", "no-store"},
                                 {"X-Content-Type-Options", "nosniff"},
+                                {"Referrer-Policy", "no-referrer"},
                                 {"Content-Security-Policy",
                                  "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'"}});
     int bound_port = port;
@@ -530,6 +773,23 @@ int serve(const ServeOptions& o) {
             std::string host = req.get_header_value("Host");
             if (host != fmt::format("127.0.0.1:{}", bound_port) && host != fmt::format("localhost:{}", bound_port)) {
                 send_error(res, 403, "the preview answers only requests for 127.0.0.1 or localhost");
+                return httplib::Server::HandlerResponse::Handled;
+            }
+        }
+        // The API is the owner's alone: every request carries this start's token, as the header
+        // X-Mortar-Token or the query parameter token, and every copy given must be right. The
+        // page's own files hold nothing of the owner's and are served to anyone.
+        if (req.path.rfind("/api/", 0) == 0) {
+            size_t given = 0;
+            bool right = true;
+            for (size_t k = 0, n = req.get_header_value_count("X-Mortar-Token"); k < n; ++k, ++given)
+                right = same_token(req.get_header_value("X-Mortar-Token", k), token) && right;
+            for (size_t k = 0, n = req.get_param_value_count("token"); k < n; ++k, ++given)
+                right = same_token(req.get_param_value("token", k), token) && right;
+            if (given == 0 || !right) {
+                send_error(res, 403, given == 0 ? "this preview needs its token: open the address slrender printed "
+                                                  "(it ends in ?token=...)"
+                                                : "wrong token: open the address this slrender printed");
                 return httplib::Server::HandlerResponse::Handled;
             }
         }
@@ -561,7 +821,7 @@ int serve(const ServeOptions& o) {
                        {"time_limit_s", ServeLimits::kTimeLimitSeconds},
                        {"instruction_budget", ServeLimits::kInstructionBudget}};
         send_json(res, 200, {{"file", file}, {"source", source}, {"examples", examples}, {"limits", limits},
-                             {"version", kVersion}});
+                             {"scene", preview.scene()}, {"version", kVersion}});
     });
     server.Get(R"(/api/example/([A-Za-z0-9_]+))", [&](const httplib::Request& req, httplib::Response& res) {
         const char* text = embedded_shader(req.matches[1]);
@@ -599,7 +859,8 @@ int serve(const ServeOptions& o) {
                      o.port.empty() ? std::to_string(ServeLimits::kDefaultPort).c_str() : o.port.c_str());
         return 1;
     }
-    std::printf("slrender: preview at http://127.0.0.1:%d/ (editing %s; Ctrl-C stops)\n", bound_port, file.c_str());
+    std::printf("slrender: preview at http://127.0.0.1:%d/?token=%s (editing %s; Ctrl-C stops)\n", bound_port,
+                token.c_str(), file.c_str());
     std::fflush(stdout);
     // The signal handler only sets a flag; this thread turns it into a stop of the server.
     std::atomic<bool> done{false};

@@ -2,9 +2,13 @@
 // and shows it rendered, with a control per parameter and the compiler's diagnostics at their lines.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "runtime/render/render.h"
 
 namespace mortar::tools {
 
@@ -19,6 +23,7 @@ struct ServeLimits {
     static constexpr uint64_t kInstructionBudget = 1'000'000;  // VM dispatches per grid
     static constexpr double kTimeLimitSeconds = 10.0;   // per render; it is stopped after that
     static constexpr size_t kMaxPrintBytes = 64u << 10;  // shader printf output returned per render
+    static constexpr size_t kTokenBytes = 16;           // the access token's randomness: 128 bits, 32 hex digits
 };
 
 struct ServeOptions {
@@ -30,12 +35,20 @@ struct ServeOptions {
     std::string port;
     /// Render threads; 0: one per core.
     int threads = 0;
+    /// The scene from slrender's flags. Lights already loaded (--light); empty: slrender's
+    /// default rig.
+    std::vector<render::ShaderInstance> lights;
+    std::optional<render::ShaderInstance> displacement;  // --displacement
+    std::string environment;                              // --environment, a file the owner named
+    render::Camera camera;                                // --camera, --look-at, --fov
+    std::optional<std::array<float, 3>> background;       // --background
 };
 
 /// Serves the preview until SIGINT or SIGTERM, which end the process as the signal would
-/// (tools/interrupt.h). Prints "slrender: preview at http://127.0.0.1:PORT/" on stdout once it
-/// listens. Returns 2 for a bad port, 1 if the starting shader or the lights do not load or the
-/// port cannot be bound.
+/// (tools/interrupt.h). Prints "slrender: preview at http://127.0.0.1:PORT/?token=TOKEN" on stdout
+/// once it listens; TOKEN is new at each start and every /api/ request must carry it. Returns 2
+/// for a bad port, 1 if the starting shader or the lights do not load, no random token can be
+/// made or the port cannot be bound.
 int serve(const ServeOptions& options);
 
 }  // namespace mortar::tools

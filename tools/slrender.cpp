@@ -1,6 +1,7 @@
 // slrender: renders a shader on a plane or a sphere and writes an image.
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -127,9 +128,48 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? 0 : 2;
     }
-    if (serve->count())
-        return tools::serve({.shader = shader, .includes = includes, .port = serve_port,
-                             .threads = app.count("--threads") ? threads : 0});
+    if (serve->count()) {
+        // The scene comes from the same flags as a render's; the page sets the image's size,
+        // samples, object and parameters itself.
+        tools::ServeOptions so;
+        so.shader = shader;
+        so.includes = includes;
+        so.port = serve_port;
+        so.threads = app.count("--threads") ? threads : 0;
+        std::string error;
+        for (const auto& spec : lights) {
+            render::ShaderInstance l;
+            if (!parse_shader_spec(spec, bc::ShaderKind::Light, includes, l, error)) {
+                std::fprintf(stderr, "error: --light %s: %s\n", spec.c_str(), error.c_str());
+                return 2;
+            }
+            so.lights.push_back(std::move(l));
+        }
+        if (!displacement.empty()) {
+            so.displacement.emplace();
+            if (!parse_shader_spec(displacement, bc::ShaderKind::Displacement, includes, *so.displacement, error)) {
+                std::fprintf(stderr, "error: --displacement %s: %s\n", displacement.c_str(), error.c_str());
+                return 2;
+            }
+        }
+        std::error_code ec;
+        if (!environment.empty() && !std::filesystem::is_regular_file(environment, ec) &&
+            environment.find("%s") == std::string::npos) {
+            std::fprintf(stderr, "error: --environment %s: no such file\n", environment.c_str());
+            return 2;
+        }
+        so.environment = environment;
+        so.camera.fov = fov;
+        for (size_t i = 0; i < camera.size(); ++i) so.camera.position[i] = camera[i];
+        for (size_t i = 0; i < look_at.size(); ++i) so.camera.look_at[i] = look_at[i];
+        if (!background.empty()) so.background = std::array<float, 3>{background[0], background[1], background[2]};
+        for (const char* flag : {"--output", "--object", "--res", "--spp", "--param", "--aov", "--crop", "--filter",
+                                 "--seed", "--noise", "--stats", "--check-nan", "--progress"})
+            if (app.count(flag))
+                std::fprintf(stderr, "warning: --serve ignores %s (the page sets the object, the size, the samples "
+                                     "and the parameters)\n", flag);
+        return tools::serve(so);
+    }
     if (std::string why; watch && !tools::watchable(shader, why)) {
         std::fprintf(stderr, "error: --watch %s\n", why.c_str());
         return 2;

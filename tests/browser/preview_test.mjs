@@ -1,5 +1,6 @@
 // The live preview end to end in headless Chromium: slrender --serve on a free port, the page
-// loaded, the shader edited, a slider moved, a broken shader typed; screenshots for the docs.
+// refused without its token and loaded with it, the shader edited, a slider moved, a broken
+// shader typed; screenshots for the docs.
 //   node preview_test.mjs SLRENDER [SCREENSHOT_DIR]
 import { spawn } from "node:child_process";
 import { mkdirSync } from "node:fs";
@@ -30,7 +31,7 @@ function startServer() {
     const timer = setTimeout(() => reject(new Error("slrender did not start within 20 s: " + err)), 20000);
     child.stdout.on("data", (d) => {
       out += d;
-      const m = /preview at (http:\/\/127\.0\.0\.1:\d+\/)/.exec(out);
+      const m = /preview at (http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]{32}) /.exec(out);
       if (m) { clearTimeout(timer); resolve(m[1]); }
     });
     child.on("exit", (code) => reject(new Error(`slrender --serve exited (${code}): ${err}`)));
@@ -78,7 +79,14 @@ try {
   page.on("pageerror", (e) => consoleErrors.push(String(e)));
   page.on("console", (m) => { if (m.type() === "error") consoleErrors.push(m.text()); });
 
-  // 1. The page opens with the brick shader rendered.
+  // 0. Without the token in its address the page gets nothing from the server, and says so.
+  await page.goto(url.replace(/\?.*/, ""));
+  await page.waitForFunction(() => /token/.test(document.getElementById("status").textContent), null, { timeout: 15000 });
+  check(!(await page.inputValue("#source")), "without the token the page gets no shader");
+  check(!(await imageSrc(page)), "without the token the page gets no image");
+  consoleErrors.length = 0;  // the browser logs the refused requests
+
+  // 1. With it (the address slrender printed), the page opens with the brick shader rendered.
   await page.goto(url);
   let n = await nextRender(page, 0);
   const first = await imageSrc(page);
@@ -86,6 +94,7 @@ try {
   check((await page.inputValue("#source")).includes("surface brick"), "the editor holds the brick shader");
   check(await page.locator('[data-param="Cbrick"][data-control="color"]').count() === 1, "Cbrick has a colour picker");
   check(await page.locator('[data-param="Ka"][data-control="checkbox"]').count() === 1, "Ka (default 1) has a checkbox");
+  check((await page.textContent("#scene")).includes("distantlight"), "the page names the scene's lights");
 
   // 2. Edit the shader: a new parameter that scales the pattern, typed into the editor.
   let text = await page.inputValue("#source");

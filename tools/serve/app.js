@@ -3,6 +3,16 @@
 "use strict";
 
 const $ = (id) => document.getElementById(id);
+
+// The server answers only requests that carry the token it printed in this page's address.
+const token = new URLSearchParams(location.search).get("token") || "";
+function api(path, options = {}) {
+  const headers = Object.assign({}, options.headers, { "X-Mortar-Token": token });
+  return fetch(path, Object.assign({}, options, { headers })).then((r) => {
+    if (r.status === 403) return r.json().then((e) => { throw new Error(e.error || "refused (403)"); });
+    return r.json();
+  });
+}
 const source = $("source"), gutter = $("gutter"), marksInner = $("marks-inner");
 
 const state = {
@@ -322,8 +332,7 @@ function send() {
     source: source.value, params: state.touched, object: $("object").value,
     width: res, height: res, spp: +$("spp").value,
   };
-  fetch("api/render", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) })
-    .then((r) => r.json())
+  api("api/render", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) })
     .then((answer) => {
       if (answer.cancelled || seq < state.shown) return;
       state.shown = seq;
@@ -411,13 +420,13 @@ $("download").addEventListener("click", () => {
 $("example").addEventListener("change", () => {
   const name = $("example").value;
   if (!name) return;
-  fetch("api/example/" + encodeURIComponent(name)).then((r) => r.json()).then((e) => {
+  api("api/example/" + encodeURIComponent(name)).then((e) => {
     state.touched = {};
     loadSource(name + ".sl", e.source);
-  });
+  }).catch((e) => { $("status").textContent = "cannot load " + name + ": " + e.message; });
 });
 
-fetch("api/start").then((r) => r.json()).then((s) => {
+api("api/start").then((s) => {
   state.limits = s.limits;
   for (const opt of [...$("resolution").options]) if (+opt.value > s.limits.max_side) opt.remove();
   for (const opt of [...$("spp").options]) if (+opt.value > s.limits.max_spp) opt.remove();
@@ -427,5 +436,9 @@ fetch("api/start").then((r) => r.json()).then((s) => {
     $("example").append(o);
   }
   document.title = `${s.file} · Mortar preview`;
+  // The scene is slrender's (--light, --camera, --look-at, --fov, --environment, --displacement).
+  const sc = s.scene, v = (xs) => "(" + xs.map(fmt).join(", ") + ")";
+  $("scene").textContent = `lights ${sc.lights.join(", ")} · camera ${v(sc.camera)} → ${v(sc.look_at)}, fov ${fmt(sc.fov)}°` +
+    (sc.displacement ? ` · displacement ${sc.displacement}` : "") + (sc.environment ? ` · environment ${sc.environment}` : "");
   loadSource(s.file, s.source);
 }).catch((e) => { $("status").textContent = "cannot reach slrender: " + e.message; });
