@@ -5,6 +5,7 @@
 #include <atomic>
 #include <charconv>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -289,7 +290,7 @@ json param_json(const bc::Program& prog, const bc::Param& p, Vm* vm) {
     if (reg.length == 1 && !def.is_null()) {
         if (p.type == 'f') {
             float d = def.get<float>();
-            if (d == 0.0f || d == 1.0f) {
+            if ((d == 0.0f || d == 1.0f) && is_switch_name(prog.str(p.name))) {
                 control = "checkbox";
             } else {
                 control = "slider";
@@ -707,6 +708,29 @@ bool read_start_shader(const std::string& spec, std::string& file, std::string& 
 }
 
 }  // namespace
+
+bool is_switch_name(std::string_view name) {
+    std::vector<std::string> words(1);
+    for (size_t i = 0; i < name.size(); ++i) {
+        const unsigned char c = static_cast<unsigned char>(name[i]);
+        const unsigned char before = i ? static_cast<unsigned char>(name[i - 1]) : 0;
+        if (c == '_') {
+            if (!words.back().empty()) words.emplace_back();
+            continue;
+        }
+        if (std::isupper(c) && (std::islower(before) || std::isdigit(before)) && !words.back().empty()) words.emplace_back();
+        words.back() += static_cast<char>(std::tolower(c));
+    }
+    if (words.back().empty()) words.pop_back();
+    if (words.empty()) return false;
+    static const char* const kFirst[] = {"use", "do", "enable", "enabled", "disable", "show", "hide",
+                                         "is", "has", "no", "invert", "flip", "toggle"};
+    static const char* const kLast[] = {"on", "off", "flag", "enabled", "switch"};
+    auto among = [](const std::string& w, const auto& list) {
+        return std::any_of(std::begin(list), std::end(list), [&](const char* x) { return w == x; });
+    };
+    return among(words.front(), kFirst) || among(words.back(), kLast);
+}
 
 int serve(const ServeOptions& o) {
     int port = ServeLimits::kDefaultPort;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "runtime/render/render.h"
@@ -43,6 +44,13 @@ struct ServeOptions {
     render::Camera camera;                                // --camera, --look-at, --fov
     std::optional<std::array<float, 3>> background;       // --background
 };
+
+/// Whether a float parameter whose default is 0 or 1 is an on/off switch, and so gets a checkbox
+/// rather than a slider: its name's first word is use, do, enable, enabled, disable, show, hide,
+/// is, has, no, invert, flip or toggle, or its last word is on, off, flag, enabled or switch.
+/// Words split at '_' and where a lower-case letter or a digit meets an upper-case one (useBump,
+/// shadows_on, ShadowsOn); case does not matter.
+bool is_switch_name(std::string_view name);
 
 /// Serves the preview until SIGINT or SIGTERM, which end the process as the signal would
 /// (tools/interrupt.h). Prints "slrender: preview at http://127.0.0.1:PORT/?token=TOKEN" on stdout

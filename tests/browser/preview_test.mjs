@@ -93,15 +93,16 @@ try {
   check(first.startsWith("data:image/png;base64,"), "the page shows the rendered brick");
   check((await page.inputValue("#source")).includes("surface brick"), "the editor holds the brick shader");
   check(await page.locator('[data-param="Cbrick"][data-control="color"]').count() === 1, "Cbrick has a colour picker");
-  check(await page.locator('[data-param="Ka"][data-control="checkbox"]').count() === 1, "Ka (default 1) has a checkbox");
+  check(await page.locator('[data-param="Ka"][data-control="slider"]').count() === 1, "Ka (default 1, not a switch's name) has a slider");
   check((await page.textContent("#scene")).includes("distantlight"), "the page names the scene's lights");
 
   // 2. Edit the shader: a new parameter that scales the pattern, typed into the editor.
   let text = await page.inputValue("#source");
-  text = text.replace("uniform float Kd = 1;", "uniform float Kd = 1;\n              uniform float scale = 2;")
+  text = text.replace("uniform float Kd = 1;", "uniform float Kd = 1;\n              uniform float scale = 2;\n              uniform float show_grid = 1;")
              .replace("float scoord = s;    float tcoord = t;", "float scoord = s * scale;    float tcoord = t * scale;");
   await page.fill("#source", text);
   await page.waitForSelector('[data-param="scale"][data-control="slider"]', { timeout: 15000 });
+  check(await page.locator('[data-param="show_grid"][data-control="checkbox"]').count() === 1, "show_grid (a switch's name) has a checkbox");
   n = await renders(page);
   const edited = await imageSrc(page);
   check(edited !== first, "editing the shader re-renders it");

@@ -198,7 +198,7 @@ TEST_F(Serve, RendersAPngOfTheAskedSizeWithTheParameters) {
     json ka = a["params"][0], cbrick = a["params"][2];
     EXPECT_EQ(ka["name"], "Ka");
     EXPECT_EQ(ka["type"], "float");
-    EXPECT_EQ(ka["control"], "checkbox");  // its default is 1
+    EXPECT_EQ(ka["control"], "slider");  // its default is 1, but its name does not say it is a switch
     EXPECT_EQ(cbrick["name"], "Cbrick");
     EXPECT_EQ(cbrick["control"], "color");
     EXPECT_NEAR(cbrick["default"][1].get<double>(), 0.15, 1e-6);
@@ -244,6 +244,34 @@ TEST_F(Serve, ControlsFollowTypesAndDefaults) {
     EXPECT_EQ(p["map"]["control"], "text");
     EXPECT_EQ(p["weights"]["control"], "none");
     EXPECT_EQ(p["weights"]["length"], 2);
+}
+
+TEST_F(Serve, AZeroOrOneFloatIsACheckboxOnlyWhenItsNameSaysSwitch) {
+    // The rule (docs/preview.md): the first word is use, do, enable, ..., or the last is on, off,
+    // flag, ...; words split at '_' and at a lower-to-upper-case change.
+    const std::vector<std::pair<std::string, bool>> names = {
+        {"Ka", false},         {"Kd", false},        {"Ks", false},         {"roughness", false},
+        {"user", false},       {"onion", false},     {"doom", false},       {"island", false},
+        {"useBump", true},     {"use_noise", true},  {"doMortar", true},    {"enable", true},
+        {"showGrid", true},    {"is_metal", true},   {"hasMap", true},      {"invertNormal", true},
+        {"shadows_on", true},  {"ShadowsOn", true},  {"glow_off", true},    {"clampFlag", true},
+        {"USE_AO", true},      {"mirrorEnabled", true}, {"noShadows", true}, {"Kon", false}};
+    std::string params, body;
+    for (size_t k = 0; k < names.size(); ++k) {
+        params += (k ? "; " : "") + std::string("float ") + names[k].first + " = " + (k % 2 ? "1" : "0");
+        body += (k ? " + " : "") + names[k].first;
+    }
+    // A value of 0.5 is a slider whatever the name, and so is anything but a float.
+    params += "; float useHalf = 0.5; color showColour = 1";
+    json a = render({{"source", "surface switches(" + params + ") {\n    Ci = " + body + " + useHalf;\n}\n"},
+                     {"width", 8}, {"height", 8}});
+    ASSERT_TRUE(a["ok"].get<bool>()) << a.dump();
+    std::map<std::string, std::string> control;
+    for (const json& j : a["params"]) control[j["name"]] = j["control"];
+    for (const auto& [name, is_switch] : names)
+        EXPECT_EQ(control[name], is_switch ? "checkbox" : "slider") << name;
+    EXPECT_EQ(control["useHalf"], "slider");
+    EXPECT_EQ(control["showColour"], "color");
 }
 
 TEST_F(Serve, ControlsShowTheDeclaredDefaultNotWhatTheBodyAssigns) {
