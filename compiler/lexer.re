@@ -131,7 +131,7 @@ bool Scanner::next(Token& t) {
             digit     = [0-9];
             ident     = [a-zA-Z_][a-zA-Z_0-9]*;
             exponent  = [eE] [+-]? digit+;
-            float_lit = (digit+ ("." digit*)? | "." digit+) exponent?;
+            float_lit = (digit+ ("." digit*)? | "." digit+) exponent? [fF]?;  // C's float suffix, as Aqsis reads it
             space     = [ \t\v\f\r]+;
 
             "\x00" {

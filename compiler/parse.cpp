@@ -84,6 +84,35 @@ std::string decode_string(const Token& t, Diagnostics& diags) {
     return out;
 }
 
+bool is_shader_kind(TokKind k) {
+    return k == TokKind::SURFACE || k == TokKind::DISPLACEMENT || k == TokKind::LIGHT ||
+           k == TokKind::VOLUME || k == TokKind::IMAGER;
+}
+
+bool is_type_word(const Token& t) {
+    if (t.kind != TokKind::Identifier) return false;
+    switch (keyword(t.text)) {
+    case TokKind::FLOAT: case TokKind::COLOR: case TokKind::POINT: case TokKind::VECTOR:
+    case TokKind::NORMAL: case TokKind::MATRIX: case TokKind::STRING: case TokKind::VOID: return true;
+    default: return false;
+    }
+}
+
+// Classic shaders name variables and functions after shader kinds (`color light = ...`, `float
+// surface`), so a shader-kind word (the token just handed out) is a keyword only where a shader can
+// start: before a name and its '(', or outside every bracket and not after a type. Elsewhere it is
+// a name, the message-passing calls surface() and displacement() among them.
+bool starts_shader(const ParseContext& ctx) {
+    size_t at = ctx.pos;  // the token after the keyword
+    if (at + 1 < ctx.tokens.size()) {
+        const Token& name = ctx.tokens[at];
+        if (name.kind == TokKind::Identifier && keyword(name.text) == TokKind::Identifier &&
+            ctx.tokens[at + 1].kind == TokKind::LPAREN)
+            return true;
+    }
+    return ctx.bracket_depth == 0 && (at < 2 || !is_type_word(ctx.tokens[at - 2]));
+}
+
 }  // namespace
 
 namespace yy {
@@ -97,7 +126,7 @@ Parser::symbol_type yylex(ParseContext& ctx) {
     case TokKind::End: return Parser::make_END(loc);
     case TokKind::Identifier: {
         TokKind k = keyword(t.text);
-        if (k == TokKind::Identifier) return Parser::make_IDENT(t.text, loc);
+        if (k == TokKind::Identifier || (is_shader_kind(k) && !starts_shader(ctx))) return Parser::make_IDENT(t.text, loc);
         switch (k) {
 #define MORTAR_KW_CASE(name, text) \
     case TokKind::name: return Parser::symbol_type(Parser::token::TOK_##name, loc);

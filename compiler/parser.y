@@ -289,15 +289,6 @@ expr
         $$ = make_expr(ExprKind::Call, @1.begin); $$->name = std::move($1);
         $$->depth = depth_over($3) + 1; $$->args = std::move($3); MORTAR_DEPTH($$);
     }
-  /* surface() and displacement() are also message-passing builtins (RI 3.2 15.9). */
-  | "surface" "(" opt_args ")" {
-        $$ = make_expr(ExprKind::Call, @1.begin); $$->name = "surface";
-        $$->depth = depth_over($3) + 1; $$->args = std::move($3); MORTAR_DEPTH($$);
-    }
-  | "displacement" "(" opt_args ")" {
-        $$ = make_expr(ExprKind::Call, @1.begin); $$->name = "displacement";
-        $$->depth = depth_over($3) + 1; $$->args = std::move($3); MORTAR_DEPTH($$);
-    }
   | "(" expr ")"                { $$ = std::move($2); }
   | "(" expr "," args ")" {
         $$ = make_expr(ExprKind::Tuple, @1.begin);

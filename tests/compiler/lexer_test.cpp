@@ -50,6 +50,18 @@ TEST(Lexer, NumbersInEveryForm) {
     }
 }
 
+TEST(Lexer, FloatSuffixIsPartOfTheNumber) {
+    // C's float suffix, which shaders ported from C carry (Aqsis reads it too).
+    auto l = lex("0.0f 1.5F 2.f 1e1f .25f");
+    ASSERT_EQ(l->tokens.size(), 6u);
+    const char* want[] = {"0.0f", "1.5F", "2.f", "1e1f", ".25f"};
+    for (int i = 0; i < 5; ++i) {
+        EXPECT_EQ(l->tokens[i].kind, TokKind::Number);
+        EXPECT_EQ(l->tokens[i].text, want[i]);
+    }
+    EXPECT_EQ(l->diags.error_count(), 0u);
+}
+
 TEST(Lexer, DotBetweenNamesIsAnOperator) {
     auto l = lex("L.N x.5");
     // `L.N` is a dot product; `x.5` is an identifier followed by the number .5.

@@ -121,6 +121,31 @@ TEST(Parser, BinaryPrecedence) {
     EXPECT_EQ(expr_tree("(a + b) * c"), "(* (+ a b) c)");
 }
 
+TEST(Parser, FloatSuffixKeepsTheValue) {
+    EXPECT_EQ(expr_tree("x = 1.5f + 0.25F"), "(= x (+ 1.5 0.25))");
+    EXPECT_EQ(expr_tree("x = 2.f * 1e1f"), "(= x (* 2 10))");
+}
+
+TEST(Parser, ShaderKindWordsAreNamesOutsideAShaderHead) {
+    // Classic shaders name variables `light` and `surface`: a kind word starts a shader only
+    // before a name and its '(' (or at the top level, not after a type).
+    auto p = parse_clean("float light(float x) { return x; }\n"
+                         "surface s() {\n  color light = 1;\n  float surface = 2, volume, imager;\n"
+                         "  float displacement = light(surface);\n}\n");
+    EXPECT_EQ(p->program.shader->kind, ShaderKind::Surface);
+    EXPECT_EQ(p->program.functions.size(), 2u);
+    EXPECT_EQ(p->stmt(0).decls.at(0).name, "light");
+    EXPECT_EQ(p->stmt(1).decls.at(0).name, "surface");
+    EXPECT_EQ(tree(*p->stmt(2).decls.at(0).init), "(call light surface)");
+
+    auto l = parse_clean("light l(float surface = 1) {\n  float kd;\n  surface(\"Kd\", kd);\n}\n");
+    EXPECT_EQ(l->program.shader->kind, ShaderKind::Light);
+    EXPECT_EQ(tree(*l->stmt(1).expr), "(call surface \"Kd\" kd)");
+
+    for (const char* kind : {"displacement d() {}", "volume v() {}", "imager i() {}"})
+        EXPECT_NE(parse_clean(kind)->program.shader, nullptr) << kind;
+}
+
 TEST(Parser, UnaryBindsTighterThanDot) {
     EXPECT_EQ(expr_tree("-a . b"), "(. (- a) b)");
     EXPECT_EQ(expr_tree("-a * b"), "(* (- a) b)");
