@@ -29,7 +29,6 @@ struct Symbol {
     char access = 'w';           // globals: as in runtime/globals.def ('r', 'w', 'i')
     Function* owner = nullptr;   // the function or shader that declared it (null: global)
     Symbol* outer = nullptr;     // an `extern` declaration: the variable it names
-    int control_depth = 0;       // varying-control nesting where it was declared
     bool assigned = false;
     bool warned_unassigned = false;
 };

@@ -149,7 +149,6 @@ private:
     Function* m_func = nullptr;
     std::vector<Function*> m_func_stack;
     ShaderKind m_kind = ShaderKind::None;
-    std::vector<SourceLoc> m_varying_control;  // conditions of the varying if/loops we are inside
     int m_loop_depth = 0;
     bool m_in_illuminance = false;
     bool m_in_illuminate = false;
@@ -163,7 +162,6 @@ Symbol* Checker::new_symbol(const std::string& name, SourceLoc loc, SymbolKind k
     sym->kind = kind;
     sym->type = type;
     sym->owner = m_func;
-    sym->control_depth = static_cast<int>(m_varying_control.size());
     m_prog.symbols.push_back(std::move(sym));
     return m_prog.symbols.back().get();
 }
@@ -331,8 +329,6 @@ void Checker::check_initializer(VarDecl& d, Symbol* sym) {
 void Checker::check_function(Function& f) {
     Function* saved_func = m_func;
     ShaderKind saved_kind = m_kind;
-    auto saved_control = std::move(m_varying_control);
-    m_varying_control.clear();
     int saved_loops = m_loop_depth;
     m_loop_depth = 0;
     f.enclosing = m_func;
@@ -368,7 +364,6 @@ void Checker::check_function(Function& f) {
     m_func_stack.pop_back();
     m_func = saved_func;
     m_kind = saved_kind;
-    m_varying_control = std::move(saved_control);
     m_loop_depth = saved_loops;
 }
 
@@ -496,26 +491,18 @@ void Checker::check_stmt(Stmt& s) {
     }
     case StmtKind::If: {
         check_condition(*s.cond, "an 'if' condition");
-        bool varying = s.cond->varying;
-        if (varying) m_varying_control.push_back(s.cond->loc);
         for (auto& b : s.body) check_stmt(*b);
-        if (varying) m_varying_control.pop_back();
         return;
     }
     case StmtKind::While:
     case StmtKind::For: {
         if (s.init) check_expr(*s.init);
-        bool varying = false;
-        if (s.cond) {
+        if (s.cond)
             check_condition(*s.cond, s.kind == StmtKind::While ? "a 'while' condition" : "a 'for' condition");
-            varying = s.cond->varying;
-        }
-        if (varying) m_varying_control.push_back(s.cond->loc);
         ++m_loop_depth;
         check_stmt(*s.body[0]);
         if (s.step) check_expr(*s.step);
         --m_loop_depth;
-        if (varying) m_varying_control.pop_back();
         return;
     }
     case StmtKind::Break:
@@ -560,11 +547,9 @@ void Checker::check_stmt(Stmt& s) {
         if (m_in_illuminance) m_diags.error(s.loc, "'illuminance' statements cannot be nested");
         bool saved = m_in_illuminance;
         m_in_illuminance = true;
-        m_varying_control.push_back(s.loc);
         ++m_loop_depth;
         check_stmt(*s.body[0]);
         --m_loop_depth;
-        m_varying_control.pop_back();
         m_in_illuminance = saved;
         return;
     }
@@ -577,9 +562,7 @@ void Checker::check_stmt(Stmt& s) {
         if (m_in_illuminate) m_diags.error(s.loc, fmt::format("'{}' cannot be inside another 'illuminate' or 'solar'", name));
         bool saved = m_in_illuminate;
         m_in_illuminate = true;
-        m_varying_control.push_back(s.loc);
         check_stmt(*s.body[0]);
-        m_varying_control.pop_back();
         m_in_illuminate = saved;
         return;
     }
@@ -1131,17 +1114,12 @@ void Checker::require_writable(Expr& target, SourceLoc loc, bool varying_value) 
         d.notes.push_back({real->loc, fmt::format("'{}' declared here", s->name)});
         return;
     }
-    if (!real->varying) {
-        if (varying_value) {
-            auto& d = m_diags.error(loc, fmt::format("cannot assign a varying value to uniform variable '{}'", s->name));
-            d.notes.push_back({real->loc, fmt::format("'{}' declared uniform here", s->name)});
-            return;
-        }
-        if (static_cast<int>(m_varying_control.size()) > s->control_depth) {
-            auto& d = m_diags.error(loc, fmt::format("cannot assign to uniform variable '{}' under a varying condition", s->name));
-            d.notes.push_back({m_varying_control.back(), "the condition is varying here"});
-            d.notes.push_back({real->loc, fmt::format("'{}' declared uniform here", s->name)});
-        }
+    // Under a varying condition a uniform variable is still assigned, once, whenever any point
+    // runs the assignment (PRMan's, BMRT's and Aqsis's rule; docs/language.md): only a varying
+    // value is refused, since it has no one value to give.
+    if (!real->varying && varying_value) {
+        auto& d = m_diags.error(loc, fmt::format("cannot assign a varying value to uniform variable '{}'", s->name));
+        d.notes.push_back({real->loc, fmt::format("'{}' declared uniform here", s->name)});
     }
 }
 

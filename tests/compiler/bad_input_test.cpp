@@ -169,7 +169,7 @@ TEST(BadInput, EveryKindOfTypeErrorIsReportedOnce) {
         {"float x = s[0];", "cannot index a value of type 'float'"},
         {"if (Cs) Ci = 1;", "must be a float or a comparison, not 'color'"},
         {"uniform float x = s;", "cannot initialize uniform variable 'x' with a varying value"},
-        {"uniform float x = 0; if (s > 0) x = 1;", "cannot assign to uniform variable 'x' under a varying condition"},
+        {"uniform float x = 0; if (s > 0) x = s;", "cannot assign a varying value to uniform variable 'x'"},
         {"s = 1;", "cannot assign to 's': it is read-only in a surface shader"},
         {"float x = sqrt(\"a\");", "no version of builtin 'sqrt' takes (string)"},
         {"Ci = foo(1);", "unknown function 'foo'"},

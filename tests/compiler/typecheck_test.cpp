@@ -213,13 +213,18 @@ TEST(Typecheck, VaryingValueIntoUniform) {
     expect_clean(surface("uniform float x = Ka * 2;\nuniform float y = sin(x);\nfloat z = x;"));
 }
 
-TEST(Typecheck, UniformAssignedUnderVaryingCondition) {
-    Diagnostic d = expect_error(surface("uniform float x;\nif (s > 0.5) x = 1;"), {"uniform", "'x'", "varying condition"});
-    expect_at(d, 3, 16);
-    expect_error(surface("uniform float x;\nif (s > 0.5) ; else x = 2;"), {"varying condition"});
-    expect_error(surface("uniform float x = 0;\nwhile (x < s) x += 1;"), {"varying condition"});
+TEST(Typecheck, UniformAssignedUnderVaryingConditionIsAccepted) {
+    // PRMan's and BMRT's rule (Aqsis's VM): the assignment runs once whenever any point runs it.
+    expect_clean(surface("uniform float x;\nif (s > 0.5) x = 1;"));
+    expect_clean(surface("uniform float x;\nif (s > 0.5) ; else x = 2;"));
+    expect_clean(surface("uniform float x = 0;\nwhile (x < s) x += 1;"));
+    expect_clean(surface("uniform float i, amp = 1;\nfloat fw = s;\n"
+                         "for (i = 0; i < 4 && fw < 1; i += 1) { amp *= 0.5; fw *= 2; }"));
+    expect_clean(surface("uniform float n = 0;\nilluminance(P) { n += 1; }"));
     expect_clean(surface("uniform float x;\nif (Ka > 0.5) x = 1;"));
-    expect_clean(surface("float x;\nif (s > 0.5) x = 1;"));
+    // The value itself must still be uniform.
+    Diagnostic d = expect_error(surface("uniform float x;\nif (s > 0.5) x = s;"), {"varying value", "uniform variable 'x'"});
+    expect_at(d, 3, 16);
 }
 
 TEST(Typecheck, UndeclaredVariableSuggestion) {
