@@ -882,7 +882,9 @@ void Checker::check_builtin_call(Expr& e, Type hint, const std::vector<const Bui
             m_diags.error(a.loc, fmt::format("argument {} of '{}' is an output and needs a variable", i + 1, e.name));
             continue;
         }
-        require_writable(a, a.loc, varying);
+        // Message passing fills a uniform variable only from a uniform source (decided when it
+        // runs), so its output is not a varying value to refuse here.
+        require_writable(a, a.loc, varying && !(best->flags & kBuiltinMessage));
         note_assigned(a);
     }
     if (e.name == "printf" || e.name == "format") check_printf_format(e);

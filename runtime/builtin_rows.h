@@ -13,6 +13,7 @@ enum BuiltinFlag : unsigned {
     kBuiltinLighting = 4,     // loops over the lights
     kBuiltinTexture = 8,      // texture-style: channel selector and name/value options
     kBuiltinSurfaceOnly = 16, // only in surface shaders
+    kBuiltinMessage = 32,     // message passing: the output may be uniform (a varying source then answers 0)
 };
 
 struct BuiltinRow {
@@ -26,6 +27,7 @@ struct BuiltinRow {
 #define MORTAR_B_LIGHTING ::mortar::kBuiltinLighting
 #define MORTAR_B_TEXTURE ::mortar::kBuiltinTexture
 #define MORTAR_B_SURFACE_ONLY ::mortar::kBuiltinSurfaceOnly
+#define MORTAR_B_MESSAGE ::mortar::kBuiltinMessage
 inline constexpr BuiltinRow kBuiltinRows[] = {
 #define MORTAR_BUILTIN(name, sig, flags) {#name, sig, static_cast<unsigned>(flags)},
 #include "runtime/builtins.def"
@@ -36,6 +38,7 @@ inline constexpr BuiltinRow kBuiltinRows[] = {
 #undef MORTAR_B_LIGHTING
 #undef MORTAR_B_TEXTURE
 #undef MORTAR_B_SURFACE_ONLY
+#undef MORTAR_B_MESSAGE
 inline constexpr uint32_t kBuiltinRowCount = sizeof(kBuiltinRows) / sizeof(kBuiltinRows[0]);
 
 /// One argument or result slot of a builtin signature.

@@ -509,7 +509,9 @@ bool Verifier::check_call(uint32_t pc, const Instr& in) {
         return fail(fmt::format("{}: writes a varying result of '{}' into uniform register {}", where, row.name, m_p.args[in.b]));
     for (size_t k = 0; k < slots.size(); ++k) {
         bool result_slot = has_result && k == 0;
-        if (!result_slot && slots[k]->output && !write_ok(m_p.args[in.b + k]))
+        // A message-passing output may be uniform: the kernel fills it only from a uniform source.
+        bool message = (row.flags & kBuiltinMessage) != 0;
+        if (!result_slot && slots[k]->output && !message && !write_ok(m_p.args[in.b + k]))
             return fail(fmt::format("{}: writes a varying output of '{}' into uniform register {}", where, row.name,
                                     m_p.args[in.b + k]));
     }

@@ -515,8 +515,10 @@ template <Source S> void k_message(Exec& x, const PInstr& in) {
 void answer(Exec& x, const PInstr& in, uint32_t out_arg, bool found, const NamedValue& v) {
     const uint32_t out_reg = arg_reg(x, in, out_arg);
     const bc::Register& out = program(x).regs[out_reg];
-    // The types must agree; an array output takes the leading elements of a longer value.
+    // The types must agree; an array output takes the leading elements of a longer value. A
+    // uniform output takes only a uniform value: a varying one has no single value to give it.
     if (found && (v.kind != out.kind || (out.length > 1 ? v.length < out.length : v.length != 1))) found = false;
+    if (found && v.varying && !out.varying && v.kind != RegKind::String) found = false;
     if (found && v.kind == RegKind::String) {
         if (v.text) string_reg(x, out_reg) = *v.text;
     } else if (found) {
@@ -528,9 +530,7 @@ void answer(Exec& x, const PInstr& in, uint32_t out_arg, bool found, const Named
                 for (int k = 0; k < floats; ++k) d[k * N + i] = src(k, i);
             });
         } else {
-            int first = 0;
-            while (first < x.n && !x.mask[first]) ++first;
-            for (int k = 0; k < floats; ++k) d[k] = src(k, first < x.n ? first : 0);
+            for (int k = 0; k < floats; ++k) d[k] = src(k, 0);
         }
     }
     float* r = in.p[0];

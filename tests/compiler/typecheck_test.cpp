@@ -227,6 +227,16 @@ TEST(Typecheck, UniformAssignedUnderVaryingConditionIsAccepted) {
     expect_at(d, 3, 16);
 }
 
+TEST(Typecheck, MessagePassingFillsUniformVariables) {
+    // The source decides at run time: a uniform parameter fills the variable, a varying one answers 0.
+    expect_clean(surface("uniform float k; uniform color c;\nilluminance(P) { lightsource(\"intensity\", k); lightsource(\"lightcolor\", c); }"));
+    expect_clean("light l() {\n  uniform float kd = 0; uniform string name = \"\";\n  surface(\"Kd\", kd); surface(\"name\", name);\n"
+                 "  solar() Cl = kd;\n}\n");
+    expect_clean(surface("uniform float f; uniform float a[2];\noption(\"Format\", a); attribute(\"x\", f);"));
+    // The call's result still varies (inside illuminance it is per light and point).
+    expect_error(surface("uniform float k, r;\nilluminance(P) { r = lightsource(\"intensity\", k); }"), {"varying value", "'r'"});
+}
+
 TEST(Typecheck, UndeclaredVariableSuggestion) {
     auto fe = check("surface t() {\n  float width = 1;\n  Ci = widht;\n}\n");
     auto errors = of_severity(*fe, Severity::Error);
