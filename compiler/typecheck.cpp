@@ -89,6 +89,20 @@ Symbol* lvalue_symbol(const Expr& e) {
 
 const char* op_text(TokKind k) { return tok_kind_name(k).data(); }
 
+// Sets a flag for one nested check and restores it after, so values inside values keep the
+// outermost context.
+class UniformValue {
+public:
+    UniformValue(bool& flag, bool on) : m_flag(flag), m_saved(flag) { m_flag = m_flag || on; }
+    ~UniformValue() { m_flag = m_saved; }
+    UniformValue(const UniformValue&) = delete;
+    UniformValue& operator=(const UniformValue&) = delete;
+
+private:
+    bool& m_flag;
+    bool m_saved;
+};
+
 class Checker {
 public:
     Checker(Program& p, Diagnostics& d) : m_prog(p), m_diags(d) {}
@@ -153,6 +167,7 @@ private:
     bool m_in_illuminance = false;
     bool m_in_illuminate = false;
     bool m_assign_target = false;  // checking the left side of an assignment
+    bool m_uniform_value = false;  // checking a value that goes into a uniform variable
 };
 
 Symbol* Checker::new_symbol(const std::string& name, SourceLoc loc, SymbolKind kind, Type type) {
@@ -302,6 +317,7 @@ void Checker::check_initializer(VarDecl& d, Symbol* sym) {
                                              d.name, sym->type.array, d.list_init.size()));
         Type elem{sym->type.base, 0};
         bool varying = false;
+        UniformValue scope(m_uniform_value, !sym->varying);
         for (auto& e : d.list_init) {
             check_expr(*e, elem);
             varying |= e->varying;
@@ -315,7 +331,10 @@ void Checker::check_initializer(VarDecl& d, Symbol* sym) {
         return;
     }
     if (!d.init) return;
-    check_expr(*d.init, sym->type);
+    {
+        UniformValue scope(m_uniform_value, !sym->varying);
+        check_expr(*d.init, sym->type);
+    }
     if (conversion_cost(d.init->type, sym->type) < 0) {
         m_diags.error(d.init->loc, fmt::format("cannot initialize '{}' variable '{}' with a value of type '{}'",
                                                type_name(sym->type), d.name, type_name(d.init->type)));
@@ -864,6 +883,12 @@ void Checker::check_builtin_call(Expr& e, Type hint, const std::vector<const Bui
         }
         return error_type(e);
     }
+    // random() whose value goes into a uniform variable draws one number for the grid (PRMan's
+    // and BMRT's uniform random()), not one per point.
+    if (m_uniform_value && best->name == "random") {
+        for (const BuiltinOverload* row : builtin_rows("__uniformrandom"))
+            if (row->ret.code == best->ret.code) best = row;
+    }
     e.builtin = best;
     e.binding = best_binding;
     e.type = slot_type(best->ret, best_binding);
@@ -1135,7 +1160,12 @@ void Checker::check_assign(Expr& e) {
     m_assign_target = e.op == TokKind::ASSIGN;
     check_expr(lhs);
     m_assign_target = false;
-    check_expr(rhs, lhs.type);
+    {
+        const Symbol* target = lvalue_symbol(lhs);
+        if (target && target->outer) target = target->outer;
+        UniformValue scope(m_uniform_value, target && !target->varying);
+        check_expr(rhs, lhs.type);
+    }
     e.type = lhs.type;
     e.varying = lhs.varying;
     // Even a failed assignment was meant to set the variable: no "used before assigned" later.

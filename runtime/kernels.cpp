@@ -37,6 +37,7 @@ float clamp_f(float x, float a, float b) { return rsl::clamp(x, a, b); }
 Vec3 clamp_t(Vec3 x, Vec3 a, Vec3 b) { return rsl::clamp(x, a, b); }
 float mix_f(float a, float b, float t) { return rsl::mix(a, b, t); }
 Vec3 mix_t(Vec3 a, Vec3 b, float t) { return rsl::mix(a, b, t); }
+Vec3 pow_cf(Vec3 c, float e) { return Vec3(rsl::pow(c.x, e), rsl::pow(c.y, e), rsl::pow(c.z, e)); }
 float atan1(float y) { return rsl::atan(y); }
 float atan2(float y, float x) { return rsl::atan(y, x); }
 float log1(float x) { return rsl::log(x); }
@@ -584,13 +585,31 @@ void k_trace(Exec& x, const PInstr& in) {
 
 // random(): a hash of the grid's seed, the lane and how many random() calls ran before, so the
 // values do not depend on thread count or tile order.
+// In a uniform context (__uniformrandom) one value serves the grid: the stream of lane N, which no
+// point uses.
 template <int Comps> void k_random(Exec& x, const PInstr& in) {
     uint32_t call = x.random_calls++;
     float* d = in.p[0];
+    if (!in.varying[0]) {
+        for (int c = 0; c < Comps; ++c)
+            d[c] = hash_unit(hash3(x.seed, static_cast<uint32_t>(N), call * 3u + static_cast<uint32_t>(c)));
+        return;
+    }
     for_active(x, [&](int i) {
         for (int c = 0; c < Comps; ++c)
             d[i + c * N] = hash_unit(hash3(x.seed, static_cast<uint32_t>(i), call * 3u + static_cast<uint32_t>(c)));
     });
+}
+
+// raylevel() and isshadowray(): this renderer shades camera rays only, at level 0 and never for a
+// shadow ray.
+void k_camera_ray(Exec& x, const PInstr& in) {
+    float* d = in.p[0];
+    if (!in.varying[0]) {
+        d[0] = 0.0f;
+        return;
+    }
+    for_active(x, [&](int i) { d[i] = 0.0f; });
 }
 
 // min/max of three or more: folded pairwise, left to right.
@@ -1093,6 +1112,11 @@ const Table& registry() {
         {"textureinfo f(s,s,&s)", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
         {"textureinfo f(s,s,&m)", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
         {"__spacematrix m(s,s)", [](const PInstr&, const SelectContext&) { return fixed(&k_spacematrix); }},
+        {"__uniformrandom f()", [](const PInstr&, const SelectContext&) { return fixed(&k_random<1>); }},
+        {"__uniformrandom t()", [](const PInstr&, const SelectContext&) { return fixed(&k_random<3>); }},
+        {"raylevel f()", [](const PInstr&, const SelectContext&) { return fixed(&k_camera_ray); }},
+        {"isshadowray f()", [](const PInstr&, const SelectContext&) { return fixed(&k_camera_ray); }},
+        {"pow c(c,f)", [](const PInstr& in, const SelectContext&) { return lanes<&pow_cf>(in); }},
         {"determinant f(m)", [](const PInstr& in, const SelectContext&) { return lanes<&determinant_m>(in); }},
         {"translate m(m,v)", [](const PInstr& in, const SelectContext&) { return lanes<&translate_m>(in); }},
         {"rotate m(m,f,v)", [](const PInstr& in, const SelectContext&) { return lanes<&rotate_m>(in); }},

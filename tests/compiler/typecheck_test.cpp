@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "compiler/builtins.h"
 #include "compiler/frontend.h"
 
 namespace mortar {
@@ -235,6 +236,33 @@ TEST(Typecheck, MessagePassingFillsUniformVariables) {
     expect_clean(surface("uniform float f; uniform float a[2];\noption(\"Format\", a); attribute(\"x\", f);"));
     // The call's result still varies (inside illuminance it is per light and point).
     expect_error(surface("uniform float k, r;\nilluminance(P) { r = lightsource(\"intensity\", k); }"), {"varying value", "'r'"});
+}
+
+TEST(Typecheck, RandomGoingIntoAUniformIsUniform) {
+    auto call_of = [](const FrontEnd& fe, size_t i) -> std::string {
+        const Symbol* s = declared(fe, i);
+        const auto& d = fe.program.shader->body->body.at(i)->decls.at(0);
+        return s && d.init && d.init->builtin ? d.init->builtin->name : "";
+    };
+    auto fe = expect_clean(surface("uniform float r = random();\nfloat v = random();\nuniform color c = random();"));
+    EXPECT_EQ(call_of(*fe, 0), "__uniformrandom");
+    EXPECT_FALSE(fe->program.shader->body->body.at(0)->decls.at(0).init->varying);
+    EXPECT_EQ(call_of(*fe, 1), "random");
+    EXPECT_EQ(call_of(*fe, 2), "__uniformrandom");
+    EXPECT_EQ(type_of("c", "uniform color c = random();"), BaseType::Color);
+    expect_clean(surface("uniform float h = 0.5 + 0.5 * random();\nuniform float x;\nx = random();\nx += random();"));
+    // A varying operand still makes the value varying.
+    expect_error(surface("uniform float r = s + random();"), {"varying value", "'r'"});
+}
+
+TEST(Typecheck, ClassicExtensions) {
+    EXPECT_EQ(type_of("pow(Cs, 2)"), BaseType::Color);
+    EXPECT_EQ(type_of("pow(2, 0.5)"), BaseType::Float);
+    expect_error(surface("point p = pow(P, 2);"), {"no version of builtin 'pow'"});
+    auto fe = expect_clean(surface("uniform float l = raylevel(), sh = isshadowray();"));
+    EXPECT_FALSE(declared(*fe, 0)->varying);
+    EXPECT_EQ(type_of("raylevel() + isshadowray()"), BaseType::Float);
+    expect_clean(surface("color light = 1; float surface = 0.5f;\nCi = light * surface;"));
 }
 
 TEST(Typecheck, UndeclaredVariableSuggestion) {
