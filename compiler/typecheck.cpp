@@ -81,6 +81,22 @@ bool is_lvalue(const Expr& e) {
     return false;
 }
 
+// `(a, b, c)`: a triple whose type comes from its context.
+bool is_bare_triple(const Expr& e) { return e.kind == ExprKind::Tuple && e.args.size() == 3; }
+
+// The cost of passing `a` where `want` is expected: a bare triple becomes any triple type, at no
+// cost where that is the type the call's context asks for (`color c = mix((1,0,0), Cs, t)`).
+int argument_cost(const Expr& a, Type want, Type hint = {}) {
+    if (is_bare_triple(a) && !a.type.is_error() && is_triple(want.base) && !want.is_array())
+        return a.type.base == want.base || want.base == hint.base ? 0 : 1;
+    return conversion_cost(a.type, want);
+}
+
+// After overload resolution: a bare triple argument takes its parameter's type.
+void settle_bare_triple(Expr& a, Type want) {
+    if (is_bare_triple(a) && !a.type.is_error() && is_triple(want.base) && !want.is_array()) a.type = want;
+}
+
 Symbol* lvalue_symbol(const Expr& e) {
     if (e.kind == ExprKind::Ident) return e.symbol;
     if (e.kind == ExprKind::Index && e.args[0]->kind == ExprKind::Ident) return e.args[0]->symbol;
@@ -144,7 +160,7 @@ private:
     void check_cast(Expr& e);
     void check_tuple(Expr& e, Type hint);
     void check_unary(Expr& e);
-    void check_binary(Expr& e);
+    void check_binary(Expr& e, Type hint);
     Type arithmetic_type(TokKind op, Type a, Type b, SourceLoc loc);
     void check_assign(Expr& e);
     void check_ternary(Expr& e, Type hint);
@@ -639,7 +655,7 @@ void Checker::check_expr(Expr& e, Type hint) {
     case ExprKind::Tuple: check_tuple(e, hint); return;
     case ExprKind::Unary:
     case ExprKind::Postfix: check_unary(e); return;
-    case ExprKind::Binary: check_binary(e); return;
+    case ExprKind::Binary: check_binary(e, hint); return;
     case ExprKind::Assign: check_assign(e); return;
     case ExprKind::Ternary: check_ternary(e, hint); return;
     }
@@ -776,7 +792,7 @@ bool Checker::check_user_call(Expr& e, const std::vector<Function*>& fns, bool r
         int cost = 0;
         for (size_t i = 0; i < e.args.size() && cost >= 0; ++i) {
             Type want = f->params[i].symbol ? f->params[i].symbol->type : Type{f->params[i].spec.base, 0};
-            int c = conversion_cost(e.args[i]->type, want);
+            int c = argument_cost(*e.args[i], want);
             if (f->params[i].spec.output && c != 0 && !e.args[i]->type.is_error()) c = -1;
             cost = c < 0 ? -1 : cost + c;
         }
@@ -801,6 +817,8 @@ bool Checker::check_user_call(Expr& e, const std::vector<Function*>& fns, bool r
         return true;
     }
     e.function = best;
+    for (size_t i = 0; i < e.args.size(); ++i)
+        settle_bare_triple(*e.args[i], best->params[i].symbol ? best->params[i].symbol->type : Type{best->params[i].spec.base, 0});
     e.type = Type{best->ret.base, 0};
     bool varying = best->reads_varying;
     for (auto& a : e.args) varying |= a->varying;
@@ -842,7 +860,7 @@ void Checker::check_builtin_call(Expr& e, Type hint, const std::vector<const Bui
             int cost = 0;
             for (size_t i = 0; i < fixed && cost >= 0; ++i) {
                 Type want = slot_type(row->args[i], binding);
-                int c = conversion_cost(e.args[i]->type, want);
+                int c = argument_cost(*e.args[i], want, hint);
                 if (row->args[i].output && c != 0) c = -1;
                 if (row->args[i].array && !e.args[i]->type.is_array()) c = -1;
                 cost = c < 0 ? -1 : cost + c;
@@ -857,7 +875,7 @@ void Checker::check_builtin_call(Expr& e, Type hint, const std::vector<const Bui
             } else if (row->extras == Extras::SameAsLast && fixed > 0) {
                 Type want = slot_type(row->args[fixed - 1], binding);
                 for (size_t i = fixed; i < e.args.size() && cost >= 0; ++i) {
-                    int c = conversion_cost(e.args[i]->type, want);
+                    int c = argument_cost(*e.args[i], want, hint);
                     cost = c < 0 ? -1 : cost + c;
                 }
                 if (cost < 0) continue;
@@ -888,6 +906,11 @@ void Checker::check_builtin_call(Expr& e, Type hint, const std::vector<const Bui
     if (m_uniform_value && best->name == "random") {
         for (const BuiltinOverload* row : builtin_rows("__uniformrandom"))
             if (row->ret.code == best->ret.code) best = row;
+    }
+    for (size_t i = 0; i < e.args.size(); ++i) {
+        if (i < best->args.size()) settle_bare_triple(*e.args[i], slot_type(best->args[i], best_binding));
+        else if (best->extras == Extras::SameAsLast && !best->args.empty())
+            settle_bare_triple(*e.args[i], slot_type(best->args.back(), best_binding));
     }
     e.builtin = best;
     e.binding = best_binding;
@@ -1073,11 +1096,26 @@ Type Checker::arithmetic_type(TokKind op, Type a, Type b, SourceLoc loc) {
     return fail();
 }
 
-void Checker::check_binary(Expr& e) {
+void Checker::check_binary(Expr& e, Type hint) {
     Expr& a = *e.args[0];
     Expr& b = *e.args[1];
-    check_expr(a);
-    check_expr(b);
+    // A bare triple takes the other operand's triple type (`Cs * (1, .8, .2)` is a color), or,
+    // beside a float, the type the context asks for: then the result has that type.
+    auto tuple_hint = [&](const Expr& other) {
+        if (is_triple(other.type.base) && !other.type.is_array()) return Type{other.type.base, 0};
+        bool arithmetic = e.op == TokKind::PLUS || e.op == TokKind::MINUS || e.op == TokKind::STAR || e.op == TokKind::SLASH;
+        return arithmetic && is_triple(hint.base) && !hint.is_array() ? hint : Type{};
+    };
+    if (is_bare_triple(a) && !is_bare_triple(b)) {
+        check_expr(b);
+        check_expr(a, tuple_hint(b));
+    } else if (is_bare_triple(b)) {
+        check_expr(a);
+        check_expr(b, tuple_hint(a));
+    } else {
+        check_expr(a);
+        check_expr(b);
+    }
     e.varying = a.varying || b.varying;
     if (a.type.is_error() || b.type.is_error()) return error_type(e);
     Type ta = a.type, tb = b.type;

@@ -255,6 +255,19 @@ TEST(Typecheck, RandomGoingIntoAUniformIsUniform) {
     expect_error(surface("uniform float r = s + random();"), {"varying value", "'r'"});
 }
 
+TEST(Typecheck, BareTripleTakesTheTypeItsContextAsksFor) {
+    EXPECT_EQ(type_of("Cs * (1, .8, .2)"), BaseType::Color);
+    EXPECT_EQ(type_of("(1, .8, .2) * Cs"), BaseType::Color);
+    EXPECT_EQ(type_of("N + (0, 1, 0)"), BaseType::Normal);
+    EXPECT_EQ(type_of("mix((1, 0, 0), Cs, 0.5)"), BaseType::Color);
+    EXPECT_EQ(type_of("(1, 2, 3)"), BaseType::Point);
+    EXPECT_EQ(type_of("Cs == (1, 1, 1)"), BaseType::Float);
+    expect_clean(surface("color c = (1, 0, 0) * 0.5;\nc = mix((1, 0, 0), (0, 1, 0), 0.5);\nCi += (0.1, 0.1, 0.1);"));
+    expect_clean("color half(color c) { return c * 0.5; }\nsurface t() { Ci = half((1, 1, 0)); }\n");
+    // A bare triple beside a point is a point, which a color does not take.
+    expect_error(surface("color c = P + (1, 0, 0);"), {"cannot initialize", "'c'"});
+}
+
 TEST(Typecheck, ClassicExtensions) {
     EXPECT_EQ(type_of("pow(Cs, 2)"), BaseType::Color);
     EXPECT_EQ(type_of("pow(2, 0.5)"), BaseType::Float);
