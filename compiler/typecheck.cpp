@@ -81,6 +81,22 @@ bool is_lvalue(const Expr& e) {
     return false;
 }
 
+// `(a, b, c)`: a triple whose type comes from its context.
+bool is_bare_triple(const Expr& e) { return e.kind == ExprKind::Tuple && e.args.size() == 3; }
+
+// The cost of passing `a` where `want` is expected: a bare triple becomes any triple type, at no
+// cost where that is the type the call's context asks for (`color c = mix((1,0,0), Cs, t)`).
+int argument_cost(const Expr& a, Type want, Type hint = {}) {
+    if (is_bare_triple(a) && !a.type.is_error() && is_triple(want.base) && !want.is_array())
+        return a.type.base == want.base || want.base == hint.base ? 0 : 1;
+    return conversion_cost(a.type, want);
+}
+
+// After overload resolution: a bare triple argument takes its parameter's type.
+void settle_bare_triple(Expr& a, Type want) {
+    if (is_bare_triple(a) && !a.type.is_error() && is_triple(want.base) && !want.is_array()) a.type = want;
+}
+
 Symbol* lvalue_symbol(const Expr& e) {
     if (e.kind == ExprKind::Ident) return e.symbol;
     if (e.kind == ExprKind::Index && e.args[0]->kind == ExprKind::Ident) return e.args[0]->symbol;
@@ -88,6 +104,20 @@ Symbol* lvalue_symbol(const Expr& e) {
 }
 
 const char* op_text(TokKind k) { return tok_kind_name(k).data(); }
+
+// Sets a flag for one nested check and restores it after, so values inside values keep the
+// outermost context.
+class UniformValue {
+public:
+    UniformValue(bool& flag, bool on) : m_flag(flag), m_saved(flag) { m_flag = m_flag || on; }
+    ~UniformValue() { m_flag = m_saved; }
+    UniformValue(const UniformValue&) = delete;
+    UniformValue& operator=(const UniformValue&) = delete;
+
+private:
+    bool& m_flag;
+    bool m_saved;
+};
 
 class Checker {
 public:
@@ -130,7 +160,7 @@ private:
     void check_cast(Expr& e);
     void check_tuple(Expr& e, Type hint);
     void check_unary(Expr& e);
-    void check_binary(Expr& e);
+    void check_binary(Expr& e, Type hint);
     Type arithmetic_type(TokKind op, Type a, Type b, SourceLoc loc);
     void check_assign(Expr& e);
     void check_ternary(Expr& e, Type hint);
@@ -149,11 +179,11 @@ private:
     Function* m_func = nullptr;
     std::vector<Function*> m_func_stack;
     ShaderKind m_kind = ShaderKind::None;
-    std::vector<SourceLoc> m_varying_control;  // conditions of the varying if/loops we are inside
     int m_loop_depth = 0;
     bool m_in_illuminance = false;
     bool m_in_illuminate = false;
     bool m_assign_target = false;  // checking the left side of an assignment
+    bool m_uniform_value = false;  // checking a value that goes into a uniform variable
 };
 
 Symbol* Checker::new_symbol(const std::string& name, SourceLoc loc, SymbolKind kind, Type type) {
@@ -163,7 +193,6 @@ Symbol* Checker::new_symbol(const std::string& name, SourceLoc loc, SymbolKind k
     sym->kind = kind;
     sym->type = type;
     sym->owner = m_func;
-    sym->control_depth = static_cast<int>(m_varying_control.size());
     m_prog.symbols.push_back(std::move(sym));
     return m_prog.symbols.back().get();
 }
@@ -304,6 +333,7 @@ void Checker::check_initializer(VarDecl& d, Symbol* sym) {
                                              d.name, sym->type.array, d.list_init.size()));
         Type elem{sym->type.base, 0};
         bool varying = false;
+        UniformValue scope(m_uniform_value, !sym->varying);
         for (auto& e : d.list_init) {
             check_expr(*e, elem);
             varying |= e->varying;
@@ -317,7 +347,10 @@ void Checker::check_initializer(VarDecl& d, Symbol* sym) {
         return;
     }
     if (!d.init) return;
-    check_expr(*d.init, sym->type);
+    {
+        UniformValue scope(m_uniform_value, !sym->varying);
+        check_expr(*d.init, sym->type);
+    }
     if (conversion_cost(d.init->type, sym->type) < 0) {
         m_diags.error(d.init->loc, fmt::format("cannot initialize '{}' variable '{}' with a value of type '{}'",
                                                type_name(sym->type), d.name, type_name(d.init->type)));
@@ -331,8 +364,6 @@ void Checker::check_initializer(VarDecl& d, Symbol* sym) {
 void Checker::check_function(Function& f) {
     Function* saved_func = m_func;
     ShaderKind saved_kind = m_kind;
-    auto saved_control = std::move(m_varying_control);
-    m_varying_control.clear();
     int saved_loops = m_loop_depth;
     m_loop_depth = 0;
     f.enclosing = m_func;
@@ -368,7 +399,6 @@ void Checker::check_function(Function& f) {
     m_func_stack.pop_back();
     m_func = saved_func;
     m_kind = saved_kind;
-    m_varying_control = std::move(saved_control);
     m_loop_depth = saved_loops;
 }
 
@@ -496,26 +526,18 @@ void Checker::check_stmt(Stmt& s) {
     }
     case StmtKind::If: {
         check_condition(*s.cond, "an 'if' condition");
-        bool varying = s.cond->varying;
-        if (varying) m_varying_control.push_back(s.cond->loc);
         for (auto& b : s.body) check_stmt(*b);
-        if (varying) m_varying_control.pop_back();
         return;
     }
     case StmtKind::While:
     case StmtKind::For: {
         if (s.init) check_expr(*s.init);
-        bool varying = false;
-        if (s.cond) {
+        if (s.cond)
             check_condition(*s.cond, s.kind == StmtKind::While ? "a 'while' condition" : "a 'for' condition");
-            varying = s.cond->varying;
-        }
-        if (varying) m_varying_control.push_back(s.cond->loc);
         ++m_loop_depth;
         check_stmt(*s.body[0]);
         if (s.step) check_expr(*s.step);
         --m_loop_depth;
-        if (varying) m_varying_control.pop_back();
         return;
     }
     case StmtKind::Break:
@@ -560,11 +582,9 @@ void Checker::check_stmt(Stmt& s) {
         if (m_in_illuminance) m_diags.error(s.loc, "'illuminance' statements cannot be nested");
         bool saved = m_in_illuminance;
         m_in_illuminance = true;
-        m_varying_control.push_back(s.loc);
         ++m_loop_depth;
         check_stmt(*s.body[0]);
         --m_loop_depth;
-        m_varying_control.pop_back();
         m_in_illuminance = saved;
         return;
     }
@@ -577,9 +597,7 @@ void Checker::check_stmt(Stmt& s) {
         if (m_in_illuminate) m_diags.error(s.loc, fmt::format("'{}' cannot be inside another 'illuminate' or 'solar'", name));
         bool saved = m_in_illuminate;
         m_in_illuminate = true;
-        m_varying_control.push_back(s.loc);
         check_stmt(*s.body[0]);
-        m_varying_control.pop_back();
         m_in_illuminate = saved;
         return;
     }
@@ -637,7 +655,7 @@ void Checker::check_expr(Expr& e, Type hint) {
     case ExprKind::Tuple: check_tuple(e, hint); return;
     case ExprKind::Unary:
     case ExprKind::Postfix: check_unary(e); return;
-    case ExprKind::Binary: check_binary(e); return;
+    case ExprKind::Binary: check_binary(e, hint); return;
     case ExprKind::Assign: check_assign(e); return;
     case ExprKind::Ternary: check_ternary(e, hint); return;
     }
@@ -774,7 +792,7 @@ bool Checker::check_user_call(Expr& e, const std::vector<Function*>& fns, bool r
         int cost = 0;
         for (size_t i = 0; i < e.args.size() && cost >= 0; ++i) {
             Type want = f->params[i].symbol ? f->params[i].symbol->type : Type{f->params[i].spec.base, 0};
-            int c = conversion_cost(e.args[i]->type, want);
+            int c = argument_cost(*e.args[i], want);
             if (f->params[i].spec.output && c != 0 && !e.args[i]->type.is_error()) c = -1;
             cost = c < 0 ? -1 : cost + c;
         }
@@ -799,6 +817,8 @@ bool Checker::check_user_call(Expr& e, const std::vector<Function*>& fns, bool r
         return true;
     }
     e.function = best;
+    for (size_t i = 0; i < e.args.size(); ++i)
+        settle_bare_triple(*e.args[i], best->params[i].symbol ? best->params[i].symbol->type : Type{best->params[i].spec.base, 0});
     e.type = Type{best->ret.base, 0};
     bool varying = best->reads_varying;
     for (auto& a : e.args) varying |= a->varying;
@@ -840,7 +860,7 @@ void Checker::check_builtin_call(Expr& e, Type hint, const std::vector<const Bui
             int cost = 0;
             for (size_t i = 0; i < fixed && cost >= 0; ++i) {
                 Type want = slot_type(row->args[i], binding);
-                int c = conversion_cost(e.args[i]->type, want);
+                int c = argument_cost(*e.args[i], want, hint);
                 if (row->args[i].output && c != 0) c = -1;
                 if (row->args[i].array && !e.args[i]->type.is_array()) c = -1;
                 cost = c < 0 ? -1 : cost + c;
@@ -855,7 +875,7 @@ void Checker::check_builtin_call(Expr& e, Type hint, const std::vector<const Bui
             } else if (row->extras == Extras::SameAsLast && fixed > 0) {
                 Type want = slot_type(row->args[fixed - 1], binding);
                 for (size_t i = fixed; i < e.args.size() && cost >= 0; ++i) {
-                    int c = conversion_cost(e.args[i]->type, want);
+                    int c = argument_cost(*e.args[i], want, hint);
                     cost = c < 0 ? -1 : cost + c;
                 }
                 if (cost < 0) continue;
@@ -881,6 +901,17 @@ void Checker::check_builtin_call(Expr& e, Type hint, const std::vector<const Bui
         }
         return error_type(e);
     }
+    // random() whose value goes into a uniform variable draws one number for the grid (PRMan's
+    // and BMRT's uniform random()), not one per point.
+    if (m_uniform_value && best->name == "random") {
+        for (const BuiltinOverload* row : builtin_rows("__uniformrandom"))
+            if (row->ret.code == best->ret.code) best = row;
+    }
+    for (size_t i = 0; i < e.args.size(); ++i) {
+        if (i < best->args.size()) settle_bare_triple(*e.args[i], slot_type(best->args[i], best_binding));
+        else if (best->extras == Extras::SameAsLast && !best->args.empty())
+            settle_bare_triple(*e.args[i], slot_type(best->args.back(), best_binding));
+    }
     e.builtin = best;
     e.binding = best_binding;
     e.type = slot_type(best->ret, best_binding);
@@ -899,7 +930,9 @@ void Checker::check_builtin_call(Expr& e, Type hint, const std::vector<const Bui
             m_diags.error(a.loc, fmt::format("argument {} of '{}' is an output and needs a variable", i + 1, e.name));
             continue;
         }
-        require_writable(a, a.loc, varying);
+        // Message passing fills a uniform variable only from a uniform source (decided when it
+        // runs), so its output is not a varying value to refuse here.
+        require_writable(a, a.loc, varying && !(best->flags & kBuiltinMessage));
         note_assigned(a);
     }
     if (e.name == "printf" || e.name == "format") check_printf_format(e);
@@ -1063,11 +1096,26 @@ Type Checker::arithmetic_type(TokKind op, Type a, Type b, SourceLoc loc) {
     return fail();
 }
 
-void Checker::check_binary(Expr& e) {
+void Checker::check_binary(Expr& e, Type hint) {
     Expr& a = *e.args[0];
     Expr& b = *e.args[1];
-    check_expr(a);
-    check_expr(b);
+    // A bare triple takes the other operand's triple type (`Cs * (1, .8, .2)` is a color), or,
+    // beside a float, the type the context asks for: then the result has that type.
+    auto tuple_hint = [&](const Expr& other) {
+        if (is_triple(other.type.base) && !other.type.is_array()) return Type{other.type.base, 0};
+        bool arithmetic = e.op == TokKind::PLUS || e.op == TokKind::MINUS || e.op == TokKind::STAR || e.op == TokKind::SLASH;
+        return arithmetic && is_triple(hint.base) && !hint.is_array() ? hint : Type{};
+    };
+    if (is_bare_triple(a) && !is_bare_triple(b)) {
+        check_expr(b);
+        check_expr(a, tuple_hint(b));
+    } else if (is_bare_triple(b)) {
+        check_expr(a);
+        check_expr(b, tuple_hint(a));
+    } else {
+        check_expr(a);
+        check_expr(b);
+    }
     e.varying = a.varying || b.varying;
     if (a.type.is_error() || b.type.is_error()) return error_type(e);
     Type ta = a.type, tb = b.type;
@@ -1131,17 +1179,12 @@ void Checker::require_writable(Expr& target, SourceLoc loc, bool varying_value) 
         d.notes.push_back({real->loc, fmt::format("'{}' declared here", s->name)});
         return;
     }
-    if (!real->varying) {
-        if (varying_value) {
-            auto& d = m_diags.error(loc, fmt::format("cannot assign a varying value to uniform variable '{}'", s->name));
-            d.notes.push_back({real->loc, fmt::format("'{}' declared uniform here", s->name)});
-            return;
-        }
-        if (static_cast<int>(m_varying_control.size()) > s->control_depth) {
-            auto& d = m_diags.error(loc, fmt::format("cannot assign to uniform variable '{}' under a varying condition", s->name));
-            d.notes.push_back({m_varying_control.back(), "the condition is varying here"});
-            d.notes.push_back({real->loc, fmt::format("'{}' declared uniform here", s->name)});
-        }
+    // Under a varying condition a uniform variable is still assigned, once, whenever any point
+    // runs the assignment (PRMan's, BMRT's and Aqsis's rule; docs/language.md): only a varying
+    // value is refused, since it has no one value to give.
+    if (!real->varying && varying_value) {
+        auto& d = m_diags.error(loc, fmt::format("cannot assign a varying value to uniform variable '{}'", s->name));
+        d.notes.push_back({real->loc, fmt::format("'{}' declared uniform here", s->name)});
     }
 }
 
@@ -1155,7 +1198,12 @@ void Checker::check_assign(Expr& e) {
     m_assign_target = e.op == TokKind::ASSIGN;
     check_expr(lhs);
     m_assign_target = false;
-    check_expr(rhs, lhs.type);
+    {
+        const Symbol* target = lvalue_symbol(lhs);
+        if (target && target->outer) target = target->outer;
+        UniformValue scope(m_uniform_value, target && !target->varying);
+        check_expr(rhs, lhs.type);
+    }
     e.type = lhs.type;
     e.varying = lhs.varying;
     // Even a failed assignment was meant to set the variable: no "used before assigned" later.

@@ -38,6 +38,7 @@ float clamp_f(float x, float a, float b) { return rsl::clamp(x, a, b); }
 Vec3 clamp_t(Vec3 x, Vec3 a, Vec3 b) { return rsl::clamp(x, a, b); }
 float mix_f(float a, float b, float t) { return rsl::mix(a, b, t); }
 Vec3 mix_t(Vec3 a, Vec3 b, float t) { return rsl::mix(a, b, t); }
+Vec3 pow_cf(Vec3 c, float e) { return Vec3(rsl::pow(c.x, e), rsl::pow(c.y, e), rsl::pow(c.z, e)); }
 float atan1(float y) { return rsl::atan(y); }
 float atan2(float y, float x) { return rsl::atan(y, x); }
 float log1(float x) { return rsl::log(x); }
@@ -551,8 +552,10 @@ template <Source S> void k_message(Exec& x, const PInstr& in) {
 void answer(Exec& x, const PInstr& in, uint32_t out_arg, bool found, const NamedValue& v) {
     const uint32_t out_reg = arg_reg(x, in, out_arg);
     const bc::Register& out = program(x).regs[out_reg];
-    // The types must agree; an array output takes the leading elements of a longer value.
+    // The types must agree; an array output takes the leading elements of a longer value. A
+    // uniform output takes only a uniform value: a varying one has no single value to give it.
     if (found && (v.kind != out.kind || (out.length > 1 ? v.length < out.length : v.length != 1))) found = false;
+    if (found && v.varying && !out.varying && v.kind != RegKind::String) found = false;
     if (found && v.kind == RegKind::String) {
         if (v.text) string_reg(x, out_reg) = *v.text;
     } else if (found) {
@@ -564,9 +567,7 @@ void answer(Exec& x, const PInstr& in, uint32_t out_arg, bool found, const Named
                 for (int k = 0; k < floats; ++k) d[k * N + i] = src(k, i);
             });
         } else {
-            int first = 0;
-            while (first < x.n && !x.mask[first]) ++first;
-            for (int k = 0; k < floats; ++k) d[k] = src(k, first < x.n ? first : 0);
+            for (int k = 0; k < floats; ++k) d[k] = src(k, 0);
         }
     }
     float* r = in.p[0];
@@ -620,13 +621,31 @@ void k_trace(Exec& x, const PInstr& in) {
 
 // random(): a hash of the grid's seed, the lane and how many random() calls ran before, so the
 // values do not depend on thread count or tile order.
+// In a uniform context (__uniformrandom) one value serves the grid: the stream of lane N, which no
+// point uses.
 template <int Comps> void k_random(Exec& x, const PInstr& in) {
     uint32_t call = x.random_calls++;
     float* d = in.p[0];
+    if (!in.varying[0]) {
+        for (int c = 0; c < Comps; ++c)
+            d[c] = hash_unit(hash3(x.seed, static_cast<uint32_t>(N), call * 3u + static_cast<uint32_t>(c)));
+        return;
+    }
     for_active(x, [&](int i) {
         for (int c = 0; c < Comps; ++c)
             d[i + c * N] = hash_unit(hash3(x.seed, static_cast<uint32_t>(i), call * 3u + static_cast<uint32_t>(c)));
     });
+}
+
+// raylevel() and isshadowray(): this renderer shades camera rays only, at level 0 and never for a
+// shadow ray.
+void k_camera_ray(Exec& x, const PInstr& in) {
+    float* d = in.p[0];
+    if (!in.varying[0]) {
+        d[0] = 0.0f;
+        return;
+    }
+    for_active(x, [&](int i) { d[i] = 0.0f; });
 }
 
 // min/max of three or more: folded pairwise, left to right.
@@ -1129,6 +1148,11 @@ const Table& registry() {
         {"textureinfo f(s,s,&s)", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
         {"textureinfo f(s,s,&m)", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
         {"__spacematrix m(s,s)", [](const PInstr&, const SelectContext&) { return fixed(&k_spacematrix); }},
+        {"__uniformrandom f()", [](const PInstr&, const SelectContext&) { return fixed(&k_random<1>); }},
+        {"__uniformrandom t()", [](const PInstr&, const SelectContext&) { return fixed(&k_random<3>); }},
+        {"raylevel f()", [](const PInstr&, const SelectContext&) { return fixed(&k_camera_ray); }},
+        {"isshadowray f()", [](const PInstr&, const SelectContext&) { return fixed(&k_camera_ray); }},
+        {"pow c(c,f)", [](const PInstr& in, const SelectContext&) { return lanes<&pow_cf>(in); }},
         {"determinant f(m)", [](const PInstr& in, const SelectContext&) { return lanes<&determinant_m>(in); }},
         {"translate m(m,v)", [](const PInstr& in, const SelectContext&) { return lanes<&translate_m>(in); }},
         {"rotate m(m,f,v)", [](const PInstr& in, const SelectContext&) { return lanes<&rotate_m>(in); }},

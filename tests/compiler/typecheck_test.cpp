@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "compiler/builtins.h"
 #include "compiler/frontend.h"
 
 namespace mortar {
@@ -213,13 +214,68 @@ TEST(Typecheck, VaryingValueIntoUniform) {
     expect_clean(surface("uniform float x = Ka * 2;\nuniform float y = sin(x);\nfloat z = x;"));
 }
 
-TEST(Typecheck, UniformAssignedUnderVaryingCondition) {
-    Diagnostic d = expect_error(surface("uniform float x;\nif (s > 0.5) x = 1;"), {"uniform", "'x'", "varying condition"});
-    expect_at(d, 3, 16);
-    expect_error(surface("uniform float x;\nif (s > 0.5) ; else x = 2;"), {"varying condition"});
-    expect_error(surface("uniform float x = 0;\nwhile (x < s) x += 1;"), {"varying condition"});
+TEST(Typecheck, UniformAssignedUnderVaryingConditionIsAccepted) {
+    // PRMan's and BMRT's rule (Aqsis's VM): the assignment runs once whenever any point runs it.
+    expect_clean(surface("uniform float x;\nif (s > 0.5) x = 1;"));
+    expect_clean(surface("uniform float x;\nif (s > 0.5) ; else x = 2;"));
+    expect_clean(surface("uniform float x = 0;\nwhile (x < s) x += 1;"));
+    expect_clean(surface("uniform float i, amp = 1;\nfloat fw = s;\n"
+                         "for (i = 0; i < 4 && fw < 1; i += 1) { amp *= 0.5; fw *= 2; }"));
+    expect_clean(surface("uniform float n = 0;\nilluminance(P) { n += 1; }"));
     expect_clean(surface("uniform float x;\nif (Ka > 0.5) x = 1;"));
-    expect_clean(surface("float x;\nif (s > 0.5) x = 1;"));
+    // The value itself must still be uniform.
+    Diagnostic d = expect_error(surface("uniform float x;\nif (s > 0.5) x = s;"), {"varying value", "uniform variable 'x'"});
+    expect_at(d, 3, 16);
+}
+
+TEST(Typecheck, MessagePassingFillsUniformVariables) {
+    // The source decides at run time: a uniform parameter fills the variable, a varying one answers 0.
+    expect_clean(surface("uniform float k; uniform color c;\nilluminance(P) { lightsource(\"intensity\", k); lightsource(\"lightcolor\", c); }"));
+    expect_clean("light l() {\n  uniform float kd = 0; uniform string name = \"\";\n  surface(\"Kd\", kd); surface(\"name\", name);\n"
+                 "  solar() Cl = kd;\n}\n");
+    expect_clean(surface("uniform float f; uniform float a[2];\noption(\"Format\", a); attribute(\"x\", f);"));
+    // The call's result still varies (inside illuminance it is per light and point).
+    expect_error(surface("uniform float k, r;\nilluminance(P) { r = lightsource(\"intensity\", k); }"), {"varying value", "'r'"});
+}
+
+TEST(Typecheck, RandomGoingIntoAUniformIsUniform) {
+    auto call_of = [](const FrontEnd& fe, size_t i) -> std::string {
+        const Symbol* s = declared(fe, i);
+        const auto& d = fe.program.shader->body->body.at(i)->decls.at(0);
+        return s && d.init && d.init->builtin ? d.init->builtin->name : "";
+    };
+    auto fe = expect_clean(surface("uniform float r = random();\nfloat v = random();\nuniform color c = random();"));
+    EXPECT_EQ(call_of(*fe, 0), "__uniformrandom");
+    EXPECT_FALSE(fe->program.shader->body->body.at(0)->decls.at(0).init->varying);
+    EXPECT_EQ(call_of(*fe, 1), "random");
+    EXPECT_EQ(call_of(*fe, 2), "__uniformrandom");
+    EXPECT_EQ(type_of("c", "uniform color c = random();"), BaseType::Color);
+    expect_clean(surface("uniform float h = 0.5 + 0.5 * random();\nuniform float x;\nx = random();\nx += random();"));
+    // A varying operand still makes the value varying.
+    expect_error(surface("uniform float r = s + random();"), {"varying value", "'r'"});
+}
+
+TEST(Typecheck, BareTripleTakesTheTypeItsContextAsksFor) {
+    EXPECT_EQ(type_of("Cs * (1, .8, .2)"), BaseType::Color);
+    EXPECT_EQ(type_of("(1, .8, .2) * Cs"), BaseType::Color);
+    EXPECT_EQ(type_of("N + (0, 1, 0)"), BaseType::Normal);
+    EXPECT_EQ(type_of("mix((1, 0, 0), Cs, 0.5)"), BaseType::Color);
+    EXPECT_EQ(type_of("(1, 2, 3)"), BaseType::Point);
+    EXPECT_EQ(type_of("Cs == (1, 1, 1)"), BaseType::Float);
+    expect_clean(surface("color c = (1, 0, 0) * 0.5;\nc = mix((1, 0, 0), (0, 1, 0), 0.5);\nCi += (0.1, 0.1, 0.1);"));
+    expect_clean("color half(color c) { return c * 0.5; }\nsurface t() { Ci = half((1, 1, 0)); }\n");
+    // A bare triple beside a point is a point, which a color does not take.
+    expect_error(surface("color c = P + (1, 0, 0);"), {"cannot initialize", "'c'"});
+}
+
+TEST(Typecheck, ClassicExtensions) {
+    EXPECT_EQ(type_of("pow(Cs, 2)"), BaseType::Color);
+    EXPECT_EQ(type_of("pow(2, 0.5)"), BaseType::Float);
+    expect_error(surface("point p = pow(P, 2);"), {"no version of builtin 'pow'"});
+    auto fe = expect_clean(surface("uniform float l = raylevel(), sh = isshadowray();"));
+    EXPECT_FALSE(declared(*fe, 0)->varying);
+    EXPECT_EQ(type_of("raylevel() + isshadowray()"), BaseType::Float);
+    expect_clean(surface("color light = 1; float surface = 0.5f;\nCi = light * surface;"));
 }
 
 TEST(Typecheck, UndeclaredVariableSuggestion) {
