@@ -43,6 +43,9 @@ target_compile_definitions(tools_tests PRIVATE
 add_dependencies(tools_tests slc slinfo slrun slrender)
 # --help, --version, exit statuses and which stream gets what, for every program in tools/.
 target_sources(tools_tests PRIVATE tools/cli_test.cpp)
+# slrender without OpenImageIO until a texture or a format needs its plugin.
+target_sources(tools_tests PRIVATE tools/plugin_test.cpp)
+add_dependencies(tools_tests mortar_oiio)
 add_dependencies(tools_tests builtin_coverage)
 gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
 
@@ -71,12 +74,19 @@ target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(render_tests PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
 
-# Golden images: the only test that links OpenImageIO.
+# Golden images, and the texture maps' tests (which write their maps with OpenImageIO).
 add_executable(golden_tests render/golden_test.cpp)
-target_link_libraries(golden_tests PRIVATE mortar_compiler mortar_image GTest::gtest GTest::gtest_main)
+target_link_libraries(golden_tests PRIVATE mortar_compiler mortar_image OpenImageIO::OpenImageIO GTest::gtest
+                      GTest::gtest_main)
 target_include_directories(golden_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(golden_tests PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(golden_tests DISCOVERY_TIMEOUT 60)
+
+# The image writers (PNG, OpenEXR, and the plugin's formats), read back with OpenImageIO.
+add_executable(image_io_tests render/image_io_test.cpp)
+target_link_libraries(image_io_tests PRIVATE mortar_image OpenImageIO::OpenImageIO GTest::gtest GTest::gtest_main)
+target_include_directories(image_io_tests PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(image_io_tests DISCOVERY_TIMEOUT 60)
 
 # The RI 3.2 coverage table in docs/language.md is what the compiler and VM take today, and >= 90%.
 add_test(NAME BuiltinCoverage.TableIsCurrent COMMAND builtin_coverage --check ${PROJECT_SOURCE_DIR}/docs/language.md)

@@ -1,4 +1,5 @@
-# The command-line programs: thin mains over the libraries. Only slrender links OpenImageIO.
+# The command-line programs: thin mains over the libraries. None links OpenImageIO: slrender opens
+# its plugin (runtime/render/image_io_plugin.h) when a texture or an image format needs it.
 file(GLOB MORTAR_SHIPPED_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.sl)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MORTAR_SHIPPED_SHADERS})
 set(MORTAR_EMBEDDED_SHADERS "")

@@ -1,19 +1,33 @@
-// Image output and texture maps with OpenImageIO.
+// Image files: PNG through libpng and OpenEXR through OpenEXR, directly; texture maps and the other
+// formats through the OpenImageIO plugin (image_io_plugin.h), opened only when first needed.
 #include "runtime/render/image_io.h"
 
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <bit>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <filesystem>
+#include <limits>
 #include <mutex>
 #include <random>
-#include <unordered_map>
+#include <thread>
 
-#include <OpenImageIO/Imath.h>
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-#include <OpenImageIO/texture.h>
+#include <Iex.h>
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
+#include <ImfThreading.h>
 #include <fmt/format.h>
+#include <png.h>
 
-#include "runtime/render/cube_map.h"
+#include "runtime/render/image_io_plugin.h"
 
 namespace mortar::render {
 
@@ -25,11 +39,273 @@ std::string extension(const std::string& path) {
     return e;
 }
 
-bool is_float_format(const std::string& ext) { return ext == ".exr" || ext == ".hdr" || ext == ".pfm"; }
+// --- the OpenImageIO plugin ---------------------------------------------------------------------
 
-float srgb_encode(float x) {
-    x = x < 0 ? 0 : (x > 1 ? 1 : x);
-    return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+// The files the plugin may be: beside the file this code was linked into (slrender, a test, or
+// libmortar_image.so) and in the library folder relative to it (../lib from bin/), then the same
+// for the running program.
+std::vector<std::filesystem::path> plugin_candidates() {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> dirs;
+    Dl_info info{};
+    if (dladdr(reinterpret_cast<void*>(&plugin_candidates), &info) && info.dli_fname && info.dli_fname[0] == '/')
+        dirs.push_back(fs::path(info.dli_fname).parent_path());
+    std::error_code ec;
+    fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) dirs.push_back(exe.parent_path());
+    std::vector<fs::path> files;
+    for (const fs::path& d : dirs)
+        for (const fs::path& f : {d / kOiioPluginFile, d / MORTAR_LIB_FROM_BIN / kOiioPluginFile})
+            if (std::find(files.begin(), files.end(), f.lexically_normal()) == files.end())
+                files.push_back(f.lexically_normal());
+    return files;
+}
+
+// The plugin's table, opened once per process (never closed: OpenImageIO's texture system lives
+// as long as the process); null with `error` saying which file and why.
+const OiioPlugin* oiio_plugin(std::string& error) {
+    static std::once_flag once;
+    static const OiioPlugin* plugin = nullptr;
+    static std::string why;
+    std::call_once(once, [] {
+        std::vector<std::filesystem::path> files = plugin_candidates();
+        std::error_code ec;
+        auto found = std::find_if(files.begin(), files.end(), [&](const auto& f) { return std::filesystem::exists(f, ec); });
+        if (found == files.end()) {
+            std::string looked;
+            for (const auto& f : files) looked += (looked.empty() ? "'" : ", '") + f.string() + "'";
+            why = fmt::format("the OpenImageIO plugin {} is not installed (looked for {})", kOiioPluginFile, looked);
+            return;
+        }
+        const std::string file = found->string();
+        void* lib = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+        if (!lib) {
+            const char* e = dlerror();
+            why = fmt::format("cannot load the OpenImageIO plugin '{}': {}", file, e ? e : "unknown error");
+            return;
+        }
+        auto entry = reinterpret_cast<MortarOiioPluginEntry>(dlsym(lib, kOiioPluginEntry));
+        const OiioPlugin* table = entry ? entry() : nullptr;
+        if (!table || table->version != kOiioPluginVersion) {
+            why = fmt::format("'{}' is not an OpenImageIO plugin of this build of Mortar (version {}, expected {})", file,
+                              table ? table->version : 0, kOiioPluginVersion);
+            return;
+        }
+        plugin = table;
+    });
+    if (!plugin) error = why;
+    return plugin;
+}
+
+// The texture source of make_texture_source(): it opens the plugin on the first lookup, so a
+// render that reads no map never loads OpenImageIO.
+class PluginTextures : public TextureSource {
+public:
+    bool texture(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at, float* out,
+                 std::string& error) const override {
+        const TextureSource* s = source(error);
+        return s && s->texture(file, o, channels, n, at, out, error);
+    }
+    bool environment(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at,
+                     float* out, std::string& error) const override {
+        const TextureSource* s = source(error);
+        return s && s->environment(file, o, channels, n, at, out, error);
+    }
+    bool info(std::string_view file, std::string_view name, TextureInfo& out) const override {
+        std::string error;
+        const TextureSource* s = source(error);
+        return s && s->info(file, name, out);
+    }
+
+private:
+    const TextureSource* source(std::string& error) const {
+        std::call_once(m_once, [&] {
+            if (const OiioPlugin* p = oiio_plugin(m_error)) m_source.reset(p->make_texture_source());
+        });
+        if (!m_source) error = "texture maps are read through OpenImageIO, and " + m_error;
+        return m_source.get();
+    }
+
+    mutable std::once_flag m_once;
+    mutable std::unique_ptr<TextureSource> m_source;
+    mutable std::string m_error;
+};
+
+// --- 8-bit sRGB -----------------------------------------------------------------------------------
+
+// lround(255 * srgb_encode(v)) without a pow per value: the code is the number of thresholds at
+// or below v, where threshold k is the smallest float whose code is k (found once by bisection
+// over the float's bits with srgb_encode itself, so the codes are the formula's, exactly). A table
+// indexed by the top 16 bits of v gives the code at the start of v's bucket; one threshold test
+// finishes it. One test is enough: a bucket is 1/128 of an octave, over which the code changes by
+// at most 255 * 1.055 / 2.4 / 128 < 1 (the curve's slope times v is largest at v = 1), so no
+// bucket holds two thresholds.
+class Srgb8 {
+public:
+    Srgb8() {
+        auto code = [](float v) { return static_cast<int>(std::lround(srgb_encode(v) * 255.0f)); };
+        const uint32_t one = std::bit_cast<uint32_t>(1.0f);
+        for (int k = 1; k <= 255; ++k) {
+            uint32_t lo = 0, hi = one;  // code(lo) < k <= code(hi)
+            while (hi - lo > 1) {
+                uint32_t mid = lo + (hi - lo) / 2;
+                (code(std::bit_cast<float>(mid)) >= k ? hi : lo) = mid;
+            }
+            m_threshold[k] = std::bit_cast<float>(hi);
+        }
+        m_threshold[0] = 0.0f;
+        m_threshold[256] = std::numeric_limits<float>::infinity();
+        for (uint32_t i = 0; i < kBuckets; ++i) m_start[i] = static_cast<uint8_t>(code(std::bit_cast<float>(i << kShift)));
+    }
+
+    uint8_t operator()(float v) const {
+        if (!(v > 0.0f)) return 0;
+        if (v >= 1.0f) return 255;
+        uint32_t k = m_start[std::bit_cast<uint32_t>(v) >> kShift];
+        return static_cast<uint8_t>(k + (v >= m_threshold[k + 1] ? 1 : 0));
+    }
+
+private:
+    static constexpr uint32_t kShift = 16;
+    static constexpr uint32_t kBuckets = (0x3F800000u >> kShift) + 1;
+    float m_threshold[257];
+    uint8_t m_start[kBuckets];
+};
+
+const Srgb8& srgb8() {
+    static const Srgb8 table;
+    return table;
+}
+
+// --- PNG --------------------------------------------------------------------------------------
+
+// zlib's fastest level with the Sub filter: on rendered images about as small as the default
+// level with adaptive filters, and several times faster (bench/whole_process.sh).
+constexpr int kPngLevel = 1;
+
+struct PngSink {
+    FILE* file = nullptr;
+    std::vector<unsigned char>* memory = nullptr;
+    std::string error;  // libpng's message, if it gave up
+};
+
+void png_error_fn(png_structp png, png_const_charp message) {
+    auto* sink = static_cast<PngSink*>(png_get_error_ptr(png));
+    sink->error = message;
+    png_longjmp(png, 1);
+}
+void png_warning_fn(png_structp, png_const_charp) {}
+void png_write_memory(png_structp png, png_bytep data, png_size_t size) {
+    auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
+    sink->memory->insert(sink->memory->end(), data, data + size);
+}
+void png_flush_memory(png_structp) {}
+
+// Writes the colour of `image` as 8-bit sRGB RGB, one row at a time, into the sink, with the chunks
+// OpenImageIO wrote: sRGB (and the gAMA and cHRM it implies), the crop's origin in the frame
+// (oFFs) and the colour space as text.
+bool write_png(PngSink& sink, const Image& image) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, png_error_fn, png_warning_fn);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!info) {
+        png_destroy_write_struct(&png, nullptr);
+        sink.error = "out of memory";
+        return false;
+    }
+    const Srgb8& encode = srgb8();
+    const size_t w = static_cast<size_t>(image.width);
+    std::vector<png_byte> row(w * 3);
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return false;
+    }
+    if (sink.file) png_init_io(png, sink.file);
+    else png_set_write_fn(png, &sink, png_write_memory, png_flush_memory);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_ABSOLUTE);
+    png_set_oFFs(png, info, image.x, image.y, PNG_OFFSET_PIXEL);
+    char key[] = "oiio:ColorSpace", value[] = "sRGB";
+    png_text text{};
+    text.compression = PNG_TEXT_COMPRESSION_NONE;
+    text.key = key;
+    text.text = value;
+    png_set_text(png, info, &text, 1);
+    png_set_compression_level(png, kPngLevel);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+    png_write_info(png, info);
+    for (int y = 0; y < image.height; ++y) {
+        const float* from = image.rgb.data() + static_cast<size_t>(y) * w * 3;
+        for (size_t k = 0; k < w * 3; ++k) row[k] = encode(from[k]);
+        png_write_row(png, row.data());
+    }
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    return true;
+}
+
+bool write_png_file(const std::string& path, const Image& image, std::string& error) {
+    PngSink sink;
+    sink.file = std::fopen(path.c_str(), "wb");
+    if (!sink.file) {
+        error = fmt::format("cannot create it: {}", std::strerror(errno));
+        return false;
+    }
+    bool ok = write_png(sink, image);
+    if (std::fclose(sink.file) != 0 && ok) {
+        ok = false;
+        sink.error = std::strerror(errno);
+    }
+    if (!ok) error = fmt::format("cannot write the PNG: {}", sink.error);
+    return ok;
+}
+
+// --- OpenEXR ----------------------------------------------------------------------------------
+
+// Linear float channels, ZIP-compressed in 16-line chunks, with the data window at the crop, the
+// display window at the full frame and the time of writing (capDate), as OpenImageIO wrote them.
+// OpenEXR reads the pixels straight from the image (no copy) and compresses the chunks on its
+// thread pool.
+bool write_exr(const std::string& path, const Image& image, std::string& error) {
+    namespace Imf = OPENEXR_IMF_NAMESPACE;
+    const int full_w = image.full_width ? image.full_width : image.width;
+    const int full_h = image.full_height ? image.full_height : image.height;
+    const IMATH_NAMESPACE::Box2i display({0, 0}, {full_w - 1, full_h - 1});
+    const IMATH_NAMESPACE::Box2i data({image.x, image.y}, {image.x + image.width - 1, image.y + image.height - 1});
+    Imf::Header header(display, data);
+    header.compression() = Imf::ZIP_COMPRESSION;
+    std::time_t now = std::time(nullptr);
+    std::tm local{};
+    char date[32];
+    if (localtime_r(&now, &local) && std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local))
+        header.insert("capDate", Imf::StringAttribute(date));
+    Imf::FrameBuffer frame;
+    const size_t w = static_cast<size_t>(image.width), naov = image.aov_names.size();
+    const char* names[3] = {"R", "G", "B"};
+    for (size_t c = 0; c < 3; ++c) {
+        header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
+        frame.insert(names[c], Imf::Slice::Make(Imf::FLOAT, image.rgb.data() + c, data, 3 * sizeof(float),
+                                                 3 * sizeof(float) * w));
+    }
+    for (size_t a = 0; a < naov; ++a) {
+        header.channels().insert(image.aov_names[a], Imf::Channel(Imf::FLOAT));
+        frame.insert(image.aov_names[a], Imf::Slice::Make(Imf::FLOAT, image.aov.data() + a, data, naov * sizeof(float),
+                                                           naov * sizeof(float) * w));
+    }
+    // The pool is the process's: set it once, unless the host already did.
+    static std::once_flag pool;
+    std::call_once(pool, [] {
+        if (Imf::globalThreadCount() == 0) Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
+    });
+    try {
+        Imf::OutputFile out(path.c_str(), header);
+        out.setFrameBuffer(frame);
+        out.writePixels(image.height);
+    } catch (const std::exception& e) {
+        error = fmt::format("cannot write the OpenEXR file: {}", e.what());
+        return false;
+    }
+    return true;
 }
 
 }  // namespace
@@ -40,12 +316,20 @@ bool can_write(const std::string& path, std::string& error) {
         error = fmt::format("'{}' has no extension to choose an image format by (try .png or .exr)", path);
         return false;
     }
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) {
-        error = fmt::format("no image format writes '{}' files (try .png, .jpg, .tif or .exr)", ext);
-        return false;
-    }
     std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    if (ext != ".png" && ext != ".exr") {
+        std::string why;
+        const OiioPlugin* plugin = oiio_plugin(why);
+        if (!plugin) {
+            error = fmt::format("'{}' files are written through OpenImageIO (only .png and .exr are built in), and {}",
+                                ext, why);
+            return false;
+        }
+        if (!plugin->can_write(path)) {
+            error = fmt::format("no image format writes '{}' files (try .png, .jpg, .tif or .exr)", ext);
+            return false;
+        }
+    }
     if (!parent.empty() && !std::filesystem::is_directory(parent)) {
         error = fmt::format("the folder '{}' does not exist", parent.string());
         return false;
@@ -56,57 +340,21 @@ bool can_write(const std::string& path, std::string& error) {
 bool write_image(const std::string& path, const Image& image, std::string& error) {
     if (!can_write(path, error)) return false;
     std::string ext = extension(path);
-    bool linear = is_float_format(ext);
-    std::filesystem::path target(path);
-    std::filesystem::path tmp = target.parent_path() /
-                                fmt::format(".{}.tmp{}{}", target.stem().string(), std::random_device{}(), ext);
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) {
-        error = OIIO::geterror();
-        return false;
-    }
-    size_t naov = image.aov_names.size();
-    if (naov && ext != ".exr") {
+    if (!image.aov_names.empty() && ext != ".exr") {
         error = "extra channels (--aov) need an OpenEXR file (.exr)";
         return false;
     }
-    OIIO::ImageSpec spec(image.width, image.height, static_cast<int>(3 + naov),
-                         linear ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT8);
-    std::vector<std::string> names{"R", "G", "B"};
-    names.insert(names.end(), image.aov_names.begin(), image.aov_names.end());
-    spec.channelnames = names;
-    spec.attribute("oiio:ColorSpace", linear ? "Linear" : "sRGB");
-    // A crop keeps its place in the full frame (the display window), as RenderMan's CropWindow.
-    spec.x = image.x;
-    spec.y = image.y;
-    spec.full_x = 0;
-    spec.full_y = 0;
-    spec.full_width = image.full_width ? image.full_width : image.width;
-    spec.full_height = image.full_height ? image.full_height : image.height;
-    // Row by row: one row of the file's channels at a time, so writing needs no second copy of the
-    // image (peak memory stays the image itself plus what the format library keeps).
-    bool ok = out->open(tmp.string(), spec);
-    const size_t channels = 3 + naov, w = static_cast<size_t>(image.width);
-    std::vector<float> row(w * channels);
-    for (int y = 0; ok && y < image.height; ++y) {
-        for (size_t x = 0; x < w; ++x) {
-            const size_t p = static_cast<size_t>(y) * w + x;
-            for (size_t c = 0; c < 3; ++c) {
-                float v = image.rgb[p * 3 + c];
-                row[x * channels + c] = linear ? v : srgb_encode(v);
-            }
-            for (size_t a = 0; a < naov; ++a) row[x * channels + 3 + a] = image.aov[p * naov + a];
-        }
-        ok = out->write_scanline(image.y + y, 0, OIIO::TypeDesc::FLOAT, row.data());
-    }
-    ok = ok && out->close();
+    std::filesystem::path target(path);
+    std::filesystem::path tmp = target.parent_path() /
+                                fmt::format(".{}.tmp{}{}", target.stem().string(), std::random_device{}(), ext);
+    bool ok = ext == ".png"   ? write_png_file(tmp.string(), image, error)
+              : ext == ".exr" ? write_exr(tmp.string(), image, error)
+                              : oiio_plugin(error)->write_image(tmp.string(), image, error);
+    std::error_code ec;
     if (!ok) {
-        error = out->geterror();
-        std::error_code ec;
         std::filesystem::remove(tmp, ec);
         return false;
     }
-    std::error_code ec;
     std::filesystem::rename(tmp, target, ec);
     if (ec) {
         error = fmt::format("cannot move the image into place: {}", ec.message());
@@ -118,268 +366,15 @@ bool write_image(const std::string& path, const Image& image, std::string& error
 
 bool encode_png(const Image& image, std::vector<unsigned char>& out, std::string& error) {
     out.clear();
-    std::vector<unsigned char> pixels(image.rgb.size());
-    for (size_t k = 0; k < pixels.size(); ++k)
-        pixels[k] = static_cast<unsigned char>(std::lround(srgb_encode(image.rgb[k]) * 255.0f));
-    OIIO::Filesystem::IOVecOutput proxy(out);
-    auto png = OIIO::ImageOutput::create("memory.png");
-    OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:ColorSpace", "sRGB");
-    spec.attribute("png:compressionLevel", 3);  // the preview wants speed more than the last few bytes
-    bool ok = png && png->set_ioproxy(&proxy) && png->open("memory.png", spec) &&
-              png->write_image(OIIO::TypeDesc::UINT8, pixels.data()) && png->close();
-    if (!ok) error = png ? png->geterror() : OIIO::geterror();
-    return ok;
-}
-
-}  // namespace mortar::render
-
-// --- texture maps ----------------------------------------------------------------------------------
-
-namespace mortar::render {
-
-namespace {
-
-// A face (or cross) image's pixels as floats, as the texture system returns them: 8-bit values
-// scaled to [0, 1], no colour conversion, so a cube map and a lat-long map made from the same
-// file type read alike.
-bool read_pixels(const std::string& path, int& width, int& height, int& channels, std::vector<float>& pixels,
-                 std::string& error) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        error = OIIO::geterror();
-        if (error.empty()) error = "cannot open it";
-        return false;
-    }
-    const OIIO::ImageSpec& spec = in->spec();
-    width = spec.width;
-    height = spec.height;
-    channels = spec.nchannels;
-    if (width <= 0 || height <= 0 || channels <= 0) {
-        error = "it holds no pixels";
-        return false;
-    }
-    // The file's header says how large it is: a size beyond this would end the render with an
-    // exception on a render thread (bad_alloc) rather than with this error.
-    constexpr uint64_t kMaxFloats = uint64_t{1} << 28;  // 1 GiB
-    if (static_cast<uint64_t>(width) * static_cast<uint64_t>(height) * static_cast<uint64_t>(channels) > kMaxFloats) {
-        error = fmt::format("it is {}x{} with {} channels, more than a cube map may hold in memory (1 GiB of floats)",
-                            width, height, channels);
-        return false;
-    }
-    pixels.resize(static_cast<size_t>(width) * static_cast<size_t>(height) * static_cast<size_t>(channels));
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data())) {
-        error = in->geterror();
-        if (error.empty()) error = "cannot read its pixels";
+    PngSink sink;
+    sink.memory = &out;
+    if (!write_png(sink, image)) {
+        error = fmt::format("cannot encode the PNG: {}", sink.error);
         return false;
     }
     return true;
 }
 
-bool is_face_pattern(std::string_view file) { return file.find("%s") != std::string_view::npos; }
-
-// The six files of a pattern, read, checked (square, all the same size and channels) and made
-// into a cube map; null with `error` naming the file at fault.
-std::unique_ptr<CubeMap> load_faces(const std::string& pattern, std::string& error) {
-    std::array<std::vector<float>, kCubeFaces> faces;
-    int size = 0, channels = 0;
-    const size_t at = pattern.find("%s");
-    for (int f = 0; f < kCubeFaces; ++f) {
-        std::string path = pattern;
-        path.replace(at, 2, kCubeFaceSuffix[f]);
-        int w = 0, h = 0, c = 0;
-        std::string why;
-        std::error_code ec;
-        if (!std::filesystem::exists(path, ec)) {
-            error = fmt::format("cube face '{}' does not exist", path);
-            return nullptr;
-        }
-        if (!read_pixels(path, w, h, c, faces[f], why)) {
-            error = fmt::format("cube face '{}' cannot be read: {}", path, why);
-            return nullptr;
-        }
-        if (w != h) {
-            error = fmt::format("cube face '{}' is {}x{}, not square", path, w, h);
-            return nullptr;
-        }
-        if (f == 0) {
-            size = w;
-            channels = c;
-        } else if (w != size || c != channels) {
-            error = fmt::format("cube face '{}' is {}x{} with {} channels, but '{}' is {}x{} with {}", path, w, h, c,
-                                std::string(pattern).replace(at, 2, kCubeFaceSuffix[0]), size, size, channels);
-            return nullptr;
-        }
-    }
-    return std::make_unique<CubeMap>(std::move(faces), size, channels);
-}
-
-// OpenImageIO's texture system behind the VM's texture() and environment(). Plain images are
-// mip-mapped when first read ("automip"), so maketx-prepared and plain files both work. The
-// system is thread-safe; one instance serves every render thread.
-//
-// Cube maps (a "%s" pattern of six files, or one image shaped as a cross) are read once, on first
-// use, into a CubeMap that this class samples itself: OpenImageIO's environment() reads only
-// lat-long maps.
-class OiioTextures : public TextureSource {
-public:
-    // The process-wide shared texture system: OpenImageIO owns it (its destroy() trips
-    // AddressSanitizer's new/delete size check inside the library, so it is never destroyed here).
-    OiioTextures() : m_ts(OIIO::TextureSystem::create(true)) { m_ts->attribute("automip", 1); }
-
-    bool texture(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at, float* out,
-                 std::string& error) const override {
-        return each(file, o, channels, n, at, out, error, [&](OIIO::TextureSystem::TextureHandle* h, OIIO::TextureOpt& opt, const TextureLookup& l, float* r) {
-            return m_ts->texture(h, nullptr, opt, l.s, l.t, l.dsdx, l.dtdx, l.dsdy, l.dtdy, channels, r);
-        });
-    }
-
-    bool environment(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at, float* out,
-                     std::string& error) const override {
-        const Environment& env = environment_map(file);
-        if (!env.error.empty()) {
-            error = env.error;
-            return false;
-        }
-        if (env.cube) {
-            for (int k = 0; k < n; ++k) env.cube->lookup(o, channels, at[k], out + static_cast<size_t>(k) * static_cast<size_t>(channels));
-            return true;
-        }
-        return each(file, o, channels, n, at, out, error, [&](OIIO::TextureSystem::TextureHandle* h, OIIO::TextureOpt& opt, const TextureLookup& l, float* r) {
-            Imath::V3f R(l.R[0], l.R[1], l.R[2]), dx(l.dRdx[0], l.dRdx[1], l.dRdx[2]), dy(l.dRdy[0], l.dRdy[1], l.dRdy[2]);
-            return m_ts->environment(h, nullptr, opt, R, dx, dy, channels, r);
-        });
-    }
-
-    bool info(std::string_view file, std::string_view name, TextureInfo& out) const override {
-        if (is_face_pattern(file)) {
-            const Environment& env = environment_map(file);
-            if (!env.cube) return false;
-            return answer(name, env.cube->size(), env.cube->size(), env.cube->channels(), "environment", out);
-        }
-        OIIO::ustring path(file);
-        OIIO::ImageSpec spec;
-        if (!m_ts->get_imagespec(path, 0, spec)) {
-            (void)m_ts->geterror();  // asking is not an error: drop the message
-            return false;
-        }
-        if (name == "viewingmatrix" || name == "projectionmatrix") {
-            // maketx and shadow-map writers store the camera they saw through.
-            Imath::M44f m;
-            OIIO::ustring key(name == "viewingmatrix" ? "worldtocamera" : "worldtoscreen");
-            if (!m_ts->get_texture_info(path, 0, key, OIIO::TypeMatrix, &m)) {
-                (void)m_ts->geterror();
-                return false;
-            }
-            out.kind = bc::RegKind::Matrix;
-            out.numbers.assign(&m[0][0], &m[0][0] + 16);
-            return true;
-        }
-        // The kind comes from what the file says (maketx's "textureformat"); a plain image says
-        // nothing and is a texture, whatever it is later used as.
-        OIIO::ustring format;
-        std::string type = "texture";
-        if (m_ts->get_texture_info(path, 0, OIIO::ustring("textureformat"), OIIO::TypeString, &format)) {
-            std::string_view f = format.string();
-            if (f.find("Shadow") != std::string_view::npos) type = "shadow";
-            else if (f.find("Environment") != std::string_view::npos) type = "environment";
-        } else {
-            (void)m_ts->geterror();
-        }
-        return answer(name, spec.width, spec.height, spec.nchannels, type, out);
-    }
-
-private:
-    // What environment() reads a file as: a cube map, or (cube null, no error) a lat-long map for
-    // OpenImageIO; a malformed cube map keeps its reason, reported on every call (the VM warns
-    // once per file and shader line).
-    struct Environment {
-        std::unique_ptr<CubeMap> cube;
-        std::string error;
-    };
-
-    const Environment& environment_map(std::string_view file) const {
-        std::lock_guard<std::mutex> lock(m_mutex);
-        std::string key(file);
-        auto it = m_environments.find(key);
-        if (it != m_environments.end()) return it->second;
-        Environment env;
-        if (is_face_pattern(file)) {
-            env.cube = load_faces(key, env.error);
-        } else {
-            OIIO::ImageSpec spec;
-            if (!m_ts->get_imagespec(OIIO::ustring(file), 0, spec)) {
-                // Unreadable: OpenImageIO's own lookup reports why, and may succeed later.
-                (void)m_ts->geterror();
-                static const Environment latlong;
-                return latlong;
-            }
-            std::string why;
-            CrossLayout layout = cross_layout(spec.width, spec.height, why);
-            if (!why.empty()) {
-                env.error = why;
-            } else if (layout != CrossLayout::None) {
-                int w = 0, h = 0, c = 0;
-                std::vector<float> pixels;
-                // The layout again from what was read: the file may have changed since its header was.
-                if (!read_pixels(key, w, h, c, pixels, why)) env.error = why;
-                else if ((layout = cross_layout(w, h, why)) == CrossLayout::None) env.error = why.empty() ? "it is no longer a cube cross" : why;
-                else env.cube = std::make_unique<CubeMap>(split_cross(layout, pixels.data(), w, h, c), w / (layout == CrossLayout::Horizontal ? 4 : 3), c);
-            }
-        }
-        return m_environments.emplace(std::move(key), std::move(env)).first->second;
-    }
-
-    static bool answer(std::string_view name, int width, int height, int channels, const std::string& type, TextureInfo& out) {
-        if (name == "resolution") {
-            out.kind = bc::RegKind::Float;
-            out.numbers = {static_cast<float>(width), static_cast<float>(height)};
-        } else if (name == "channels") {
-            out.kind = bc::RegKind::Float;
-            out.numbers = {static_cast<float>(channels)};
-        } else if (name == "type") {
-            out.kind = bc::RegKind::String;
-            out.text = type;
-        } else {
-            return false;
-        }
-        return true;
-    }
-
-    // The file is found once per call (a handle), then looked up point by point.
-    template <class Lookup>
-    bool each(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at, float* out,
-              std::string& error, Lookup lookup) const {
-        OIIO::TextureOpt opt = options(o);
-        OIIO::TextureSystem::TextureHandle* handle = m_ts->get_texture_handle(OIIO::ustring(file));
-        for (int k = 0; k < n; ++k)
-            if (!handle || !lookup(handle, opt, at[k], out + static_cast<size_t>(k) * static_cast<size_t>(channels))) {
-                error = m_ts->geterror();
-                if (error.empty()) error = "cannot open it";
-                return false;
-            }
-        return true;
-    }
-
-    static OIIO::TextureOpt options(const TextureOptions& o) {
-        OIIO::TextureOpt opt;
-        opt.firstchannel = o.first_channel;
-        opt.sblur = opt.tblur = o.blur;
-        opt.swidth = o.swidth;
-        opt.twidth = o.twidth;
-        opt.fill = o.fill;
-        if (o.filter == "box" || o.filter == "closest") opt.interpmode = OIIO::TextureOpt::InterpBilinear;
-        return opt;
-    }
-
-    OIIO::TextureSystem* m_ts;
-    mutable std::mutex m_mutex;
-    // Entries are never removed, so references to them stay valid without the lock.
-    mutable std::unordered_map<std::string, Environment> m_environments;
-};
-
-}  // namespace
-
-std::unique_ptr<TextureSource> make_texture_source() { return std::make_unique<OiioTextures>(); }
+std::unique_ptr<TextureSource> make_texture_source() { return std::make_unique<PluginTextures>(); }
 
 }  // namespace mortar::render

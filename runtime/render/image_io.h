@@ -1,4 +1,5 @@
-// Writing rendered images through OpenImageIO: the one place that links it.
+// Image files and texture maps: PNG and OpenEXR written directly (libpng, OpenEXR); texture maps
+// and other formats through OpenImageIO, in a plugin loaded only when one is needed.
 #pragma once
 
 #include <memory>
@@ -9,7 +10,8 @@
 
 namespace mortar::render {
 
-/// True if OpenImageIO can write files with this path's extension.
+/// True if files with this path's extension can be written (and its folder exists): .png and .exr
+/// always, others if OpenImageIO writes them (this loads the plugin); false with a reason if not.
 bool can_write(const std::string& path, std::string& error);
 
 /// Writes the image, format from the extension: 8-bit formats get sRGB encoding, float formats
@@ -22,6 +24,7 @@ bool encode_png(const Image& image, std::vector<unsigned char>& out, std::string
 
 /// The texture and environment maps of texture() and environment(), read through OpenImageIO's
 /// texture system (plain images are mip-mapped when first read). For RenderOptions::textures.
+/// OpenImageIO is loaded on the first lookup; if it cannot be, each lookup fails saying why.
 std::unique_ptr<TextureSource> make_texture_source();
 
 }  // namespace mortar::render

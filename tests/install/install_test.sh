@@ -12,16 +12,23 @@ fail() { echo "install_test: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$prefix" > "$tmp/install.log" || { cat "$tmp/install.log"; fail "cmake --install failed"; }
 for f in bin/slc bin/slinfo bin/slrun bin/slrender include/mortar/mortar.h include/mortar/image.h \
-         lib/libmortar.so lib/libmortar_image.so lib/cmake/Mortar/MortarConfig.cmake \
+         lib/libmortar.so lib/libmortar_image.so lib/libmortar_oiio.so lib/cmake/Mortar/MortarConfig.cmake \
          lib/cmake/Mortar/MortarConfigVersion.cmake lib/cmake/Mortar/MortarTargets.cmake \
          share/mortar/shaders/brick.sl share/mortar/shaders/classic/noisefns.h; do
     [ -e "$prefix/$f" ] || fail "the install has no $f"
 done
 # The core library must not pull in OpenImageIO; only mortar_image does.
 if readelf -d "$prefix/lib/libmortar.so" | grep -q OpenImageIO; then fail "libmortar.so needs OpenImageIO"; fi
+# Nor do slrender and libmortar_image.so: they open the plugin when a texture or a format needs it.
+for f in bin/slrender lib/libmortar_image.so; do
+    if readelf -d "$prefix/$f" | grep -q OpenImageIO; then fail "$f needs OpenImageIO"; fi
+done
 # The installed tools run from the prefix, on the installed shaders.
 "$prefix/bin/slc" --version | grep -q "slc (Mortar)" || fail "installed slc --version"
 "$prefix/bin/slinfo" "$prefix/share/mortar/shaders/brick.sl" | grep -q "^surface brick$" || fail "installed slinfo"
+# The installed slrender finds the installed plugin (bin/../lib) for a TIFF.
+"$prefix/bin/slrender" --res 8 8 -o "$tmp/plugin.tif" > /dev/null || fail "installed slrender cannot write a TIFF"
+[ "$(head -c 4 "$tmp/plugin.tif" | od -An -tx1 | tr -d ' \n')" = "49492a00" ] || fail "plugin.tif is not a TIFF"
 
 # A project outside this tree, warnings as errors, so the public headers compile cleanly for hosts.
 cmake -S "$src/examples/embed" -B "$tmp/example" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \

@@ -1,0 +1,305 @@
+// image_io's writers, each file read back with OpenImageIO and compared with the float image it
+// came from: PNG (8-bit sRGB, codes from the formula), OpenEXR (linear floats bit for bit, AOV
+// channels, the crop's data and display windows), and TIFF, JPEG and HDR through the plugin.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include "runtime/render/image_io.h"
+#include "tests/test_util.h"
+
+namespace {
+
+using namespace mortar;
+using mortar::test::TempDir;
+
+// sRGB's encoding as its standard writes it (IEC 61966-2-1), then rounded to 8 bits.
+int srgb_code(float v) {
+    float x = v > 0 ? (v < 1 ? v : 1) : 0;
+    float e = x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+    return static_cast<int>(std::lround(e * 255.0f));
+}
+
+render::Image image_of(int w, int h, const std::vector<float>& rgb) {
+    render::Image img;
+    img.width = img.full_width = w;
+    img.height = img.full_height = h;
+    img.rgb = rgb;
+    return img;
+}
+
+// A smooth colour ramp with values below 0 and above 1 at its ends.
+render::Image ramp(int w, int h) {
+    std::vector<float> rgb;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            rgb.push_back(-0.1f + 1.2f * static_cast<float>(x) / static_cast<float>(w - 1));
+            rgb.push_back(static_cast<float>(y) / static_cast<float>(h - 1));
+            rgb.push_back(0.25f * static_cast<float>(x + y) / static_cast<float>(w + h));
+        }
+    return image_of(w, h, rgb);
+}
+
+struct Read {
+    OIIO::ImageSpec spec;
+    std::vector<float> pixels;  // as floats (8-bit codes are scaled to [0, 1])
+    std::vector<uint8_t> codes;
+};
+
+Read read_back(const std::string& path, bool eight_bit) {
+    Read r;
+    auto in = OIIO::ImageInput::open(path);
+    EXPECT_TRUE(in) << path << ": " << OIIO::geterror();
+    if (!in) return r;
+    r.spec = in->spec();
+    const size_t n = static_cast<size_t>(r.spec.width) * static_cast<size_t>(r.spec.height) *
+                     static_cast<size_t>(r.spec.nchannels);
+    if (eight_bit) {
+        r.codes.resize(n);
+        EXPECT_TRUE(in->read_image(0, 0, 0, r.spec.nchannels, OIIO::TypeDesc::UINT8, r.codes.data())) << in->geterror();
+    } else {
+        r.pixels.resize(n);
+        EXPECT_TRUE(in->read_image(0, 0, 0, r.spec.nchannels, OIIO::TypeDesc::FLOAT, r.pixels.data())) << in->geterror();
+    }
+    return r;
+}
+
+std::vector<std::string> files_in(const TempDir& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path)) names.push_back(e.path().filename().string());
+    return names;
+}
+
+TEST(ImageIo, PngHoldsTheSrgbCodesOfTheFormula) {
+    TempDir dir;
+    // Every 97th float in [0, 1], and around each value whose code is a half-way point (k + 0.5)
+    // 64 floats either side, where a table that rounds differently from the formula would show.
+    std::vector<float> values;
+    for (uint32_t bits = 0; bits <= std::bit_cast<uint32_t>(1.0f); bits += 97) values.push_back(std::bit_cast<float>(bits));
+    for (int k = 0; k < 255; ++k) {
+        double e = (k + 0.5) / 255.0;
+        double lin = e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
+        uint32_t mid = std::bit_cast<uint32_t>(static_cast<float>(lin));
+        for (uint32_t b = mid - 64; b <= mid + 64; ++b) values.push_back(std::bit_cast<float>(b));
+    }
+    for (float v : {-1.0f, -0.0f, 0.0f, 1.0f, 1.5f, 1e30f, std::nanf("")}) values.push_back(v);
+    const int w = 1024, h = static_cast<int>((values.size() + 3 * w - 1) / (3 * w));
+    values.resize(static_cast<size_t>(w) * static_cast<size_t>(h) * 3, 0.5f);
+    render::Image img = image_of(w, h, values);
+    std::string path = dir.file("codes.png"), error;
+    ASSERT_TRUE(render::write_image(path, img, error)) << error;
+    Read r = read_back(path, true);
+    ASSERT_EQ(r.spec.width, w);
+    ASSERT_EQ(r.spec.height, h);
+    ASSERT_EQ(r.spec.nchannels, 3);
+    EXPECT_EQ(r.spec.format, OIIO::TypeDesc::UINT8);
+    EXPECT_EQ(r.spec.get_string_attribute("oiio:ColorSpace"), "sRGB");
+    size_t wrong = 0;
+    for (size_t k = 0; k < values.size(); ++k)
+        if (r.codes[k] != srgb_code(values[k]) && wrong++ < 10)
+            ADD_FAILURE() << "value " << values[k] << " (bits " << std::bit_cast<uint32_t>(values[k]) << "): code "
+                          << int(r.codes[k]) << ", the formula says " << srgb_code(values[k]);
+    EXPECT_EQ(wrong, 0u);
+}
+
+TEST(ImageIo, EncodedPngIsTheSameImageAsTheFile) {
+    TempDir dir;
+    render::Image img = ramp(37, 23);
+    img.x = 5;  // a crop keeps its origin in the frame (PNG has no display window)
+    img.y = 9;
+    img.full_width = 50;
+    img.full_height = 40;
+    std::vector<unsigned char> png;
+    std::string error, path = dir.file("ramp.png");
+    ASSERT_TRUE(render::encode_png(img, png, error)) << error;
+    ASSERT_TRUE(render::write_image(path, img, error)) << error;
+    std::ofstream(dir.file("memory.png"), std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
+                                                                  static_cast<std::streamsize>(png.size()));
+    Read a = read_back(path, true), b = read_back(dir.file("memory.png"), true);
+    EXPECT_EQ(a.spec.x, 5);
+    EXPECT_EQ(a.spec.y, 9);
+    EXPECT_EQ(a.spec.get_string_attribute("oiio:ColorSpace"), "sRGB");
+    ASSERT_EQ(a.codes.size(), img.rgb.size());
+    EXPECT_EQ(a.codes, b.codes);
+    for (size_t k = 0; k < img.rgb.size(); ++k) ASSERT_EQ(a.codes[k], srgb_code(img.rgb[k])) << k;
+}
+
+// The PNG's chunks in order, each with its contents (IDAT's left out).
+std::vector<std::pair<std::string, std::string>> png_chunks(const std::string& bytes) {
+    std::vector<std::pair<std::string, std::string>> chunks;
+    for (size_t at = 8; at + 12 <= bytes.size();) {
+        auto byte = [&](size_t k) { return static_cast<uint32_t>(static_cast<unsigned char>(bytes[at + k])); };
+        uint32_t n = byte(0) << 24 | byte(1) << 16 | byte(2) << 8 | byte(3);
+        std::string type = bytes.substr(at + 4, 4);
+        if (type != "IDAT") chunks.emplace_back(type, bytes.substr(at + 8, n));
+        at += 12 + n;
+    }
+    return chunks;
+}
+
+TEST(ImageIo, PngSaysSrgbAndTheCropsOrigin) {
+    TempDir dir;
+    render::Image img = ramp(16, 8);
+    img.x = 3;
+    img.y = 258;
+    std::string path = dir.file("c.png"), error;
+    ASSERT_TRUE(render::write_image(path, img, error)) << error;
+    auto chunks = png_chunks(mortar::test::slurp(path));
+    using namespace std::string_literals;
+    // The sRGB chunk (absolute colorimetric, as OpenImageIO wrote it) with the gAMA (1/2.2 as
+    // 45455) and cHRM (D65 white, the Rec. 709 primaries, times 100000) that PNG's specification
+    // pairs with it; oFFs in pixels; the colour space as text.
+    std::vector<std::pair<std::string, std::string>> want{
+        {"IHDR", "\0\0\0\x10\0\0\0\x08\x08\x02\0\0\0"s},
+        {"gAMA", "\0\0\xb1\x8f"s},
+        {"sRGB", "\x03"s},
+        {"cHRM", "\0\0\x7a\x26\0\0\x80\x84\0\0\xfa\0\0\0\x80\xe8\0\0\x75\x30\0\0\xea\x60\0\0\x3a\x98\0\0\x17\x70"s},
+        {"oFFs", "\0\0\0\x03\0\0\x01\x02\0"s},
+        {"tEXt", "oiio:ColorSpace\0sRGB"s},
+        {"IEND", ""},
+    };
+    EXPECT_EQ(chunks, want);
+}
+
+TEST(ImageIo, ExrKeepsLinearFloatsAovsAndTheCropsWindows) {
+    TempDir dir;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> any(-2.0f, 40.0f);
+    render::Image img;
+    img.width = 300;  // more rows than OpenEXR's chunks and threads, and a width no chunk divides
+    img.height = 77;
+    img.x = 41;
+    img.y = 13;
+    img.full_width = 400;
+    img.full_height = 120;
+    img.aov_names = {"coverage", "N.x", "N.y", "N.z"};
+    for (int k = 0; k < img.width * img.height * 3; ++k) img.rgb.push_back(any(rng));
+    for (int k = 0; k < img.width * img.height * 4; ++k) img.aov.push_back(any(rng));
+    img.rgb[5] = 0.0f;
+    img.rgb[6] = -0.0f;
+    img.rgb[7] = 1e-40f;  // a denormal survives as it is
+    std::string path = dir.file("crop.exr"), error;
+    ASSERT_TRUE(render::write_image(path, img, error)) << error;
+    EXPECT_EQ(files_in(dir), std::vector<std::string>{"crop.exr"});
+    Read r = read_back(path, false);
+    EXPECT_EQ(r.spec.format, OIIO::TypeDesc::FLOAT);
+    EXPECT_EQ(r.spec.x, 41);
+    EXPECT_EQ(r.spec.y, 13);
+    EXPECT_EQ(r.spec.width, 300);
+    EXPECT_EQ(r.spec.height, 77);
+    EXPECT_EQ(r.spec.full_x, 0);
+    EXPECT_EQ(r.spec.full_y, 0);
+    EXPECT_EQ(r.spec.full_width, 400);
+    EXPECT_EQ(r.spec.full_height, 120);
+    EXPECT_EQ(r.spec.get_string_attribute("compression"), "zip");
+    EXPECT_EQ(r.spec.get_string_attribute("oiio:ColorSpace"), "Linear");
+    EXPECT_EQ(r.spec.get_string_attribute("DateTime").size(), 19u);  // "YYYY:MM:DD HH:MM:SS" (capDate)
+    ASSERT_EQ(r.spec.nchannels, 7);
+    // Every channel by name, whatever order the reader lists them in.
+    const std::vector<std::string> wrote{"R", "G", "B", "coverage", "N.x", "N.y", "N.z"};
+    std::vector<std::string> names(r.spec.channelnames.begin(), r.spec.channelnames.end());
+    EXPECT_EQ(std::set<std::string>(names.begin(), names.end()), std::set<std::string>(wrote.begin(), wrote.end()));
+    for (size_t c = 0; c < 7; ++c) {
+        const size_t k = static_cast<size_t>(std::find(wrote.begin(), wrote.end(), names[c]) - wrote.begin());
+        ASSERT_LT(k, wrote.size()) << names[c];
+        for (size_t p = 0; p < static_cast<size_t>(img.width * img.height); ++p) {
+            float want = k < 3 ? img.rgb[p * 3 + k] : img.aov[p * 4 + k - 3];
+            ASSERT_EQ(std::bit_cast<uint32_t>(r.pixels[p * 7 + c]), std::bit_cast<uint32_t>(want))
+                << "pixel " << p << " channel " << names[c];
+        }
+    }
+}
+
+TEST(ImageIo, ALargeExrIsWrittenWholeOnEveryRow) {
+    // Enough rows that OpenEXR's threads each take several chunks, in whatever order they finish.
+    TempDir dir;
+    render::Image img = ramp(64, 1500);
+    for (size_t k = 0; k < img.rgb.size(); ++k) img.rgb[k] += static_cast<float>(k % 1000) * 1e-3f;
+    std::string path = dir.file("tall.exr"), error;
+    ASSERT_TRUE(render::write_image(path, img, error)) << error;
+    Read r = read_back(path, false);
+    ASSERT_EQ(r.pixels.size(), img.rgb.size());
+    for (size_t k = 0; k < img.rgb.size(); ++k) ASSERT_EQ(r.pixels[k], img.rgb[k]) << k;
+}
+
+TEST(ImageIo, TiffJpegAndHdrGoThroughOpenImageIo) {
+    TempDir dir;
+    render::Image img = ramp(48, 32);
+    img.x = 4;
+    img.y = 2;
+    img.full_width = 60;
+    img.full_height = 40;
+    std::string error;
+    // TIFF: 8-bit sRGB codes and the crop's origin, as PNG.
+    ASSERT_TRUE(render::write_image(dir.file("a.tif"), img, error)) << error;
+    Read tif = read_back(dir.file("a.tif"), true);
+    EXPECT_EQ(tif.spec.format, OIIO::TypeDesc::UINT8);
+    EXPECT_EQ(tif.spec.x, 4);
+    EXPECT_EQ(tif.spec.full_width, 60);
+    ASSERT_EQ(tif.codes.size(), img.rgb.size());
+    for (size_t k = 0; k < img.rgb.size(); ++k) ASSERT_NEAR(tif.codes[k], srgb_code(img.rgb[k]), 1) << k;
+    // JPEG: lossy, so close on average.
+    ASSERT_TRUE(render::write_image(dir.file("a.jpg"), img, error)) << error;
+    Read jpg = read_back(dir.file("a.jpg"), true);
+    ASSERT_EQ(jpg.codes.size(), img.rgb.size());
+    double err = 0;
+    for (size_t k = 0; k < img.rgb.size(); ++k) err += std::abs(jpg.codes[k] - srgb_code(img.rgb[k]));
+    EXPECT_LT(err / static_cast<double>(img.rgb.size()), 3.0);
+    // Radiance HDR: linear, in RGBE's 8-bit mantissas under the pixel's largest channel's exponent
+    // (steps of 1/256 of that power of two).
+    render::Image bright = ramp(16, 8);
+    for (float& v : bright.rgb) v = 0.5f + 4.0f * std::abs(v);
+    ASSERT_TRUE(render::write_image(dir.file("a.hdr"), bright, error)) << error;
+    Read hdr = read_back(dir.file("a.hdr"), false);
+    ASSERT_EQ(hdr.pixels.size(), bright.rgb.size());
+    for (size_t k = 0; k < bright.rgb.size(); ++k) {
+        const float* px = &bright.rgb[k / 3 * 3];
+        const float step = std::exp2(std::ceil(std::log2(std::max({px[0], px[1], px[2]})))) / 256.0f;
+        ASSERT_NEAR(hdr.pixels[k], bright.rgb[k], step) << k;
+    }
+    EXPECT_EQ(files_in(dir).size(), 3u);
+}
+
+TEST(ImageIo, BadPathsGetAReasonAndLeaveNoFile) {
+    TempDir dir;
+    render::Image img = ramp(8, 8);
+    struct Case {
+        std::string path, message;
+    } cases[] = {
+        {dir.file("noext"), "has no extension"},
+        {dir.file("x.unknownformat"), "no image format writes '.unknownformat' files"},
+        {dir.file("missing/x.png"), "does not exist"},
+        {dir.file("missing/x.exr"), "does not exist"},
+    };
+    for (const Case& c : cases) {
+        std::string error;
+        EXPECT_FALSE(render::write_image(c.path, img, error)) << c.path;
+        EXPECT_NE(error.find(c.message), std::string::npos) << error;
+    }
+    // A target that is a folder: the temporary file is written, the rename fails, nothing is left.
+    for (const char* name : {"folder.png", "folder.exr", "folder.tif"}) {
+        std::filesystem::create_directory(dir.file(name));
+        std::string error;
+        EXPECT_FALSE(render::write_image(dir.file(name), img, error)) << name;
+        EXPECT_NE(error.find("cannot move the image into place"), std::string::npos) << error;
+    }
+    // AOVs need OpenEXR.
+    img.aov_names = {"coverage"};
+    img.aov.assign(64, 1.0f);
+    std::string error;
+    EXPECT_FALSE(render::write_image(dir.file("aov.png"), img, error));
+    EXPECT_NE(error.find("need an OpenEXR file"), std::string::npos) << error;
+    std::set<std::string> left;
+    for (const std::string& f : files_in(dir)) left.insert(f);
+    EXPECT_EQ(left, (std::set<std::string>{"folder.png", "folder.exr", "folder.tif"}));
+}
+
+}  // namespace
