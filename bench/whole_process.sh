@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Whole-process timings of slrender (issue 17): start-up (--version, with its peak memory), the brick
+# at 512x512 to PNG, the marble at 1024x1024 on 2 threads, and the write of a 4096x4096 OpenEXR
+# (slrender --stats' write time) and of a 1024x1024 PNG. Prints medians over hyperfine's runs.
+#   bench/whole_process.sh [--runs N] [SLRENDER ...]
+# With several slrender programs (an old build and a new one) each is measured in turn within the
+# same run, so their ratios hold even on a loaded machine. Default: build/bin/slrender.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+runs=15
+programs=()
+while (($#)); do
+    case "$1" in
+    --runs) runs=$2; shift 2 ;;
+    -h | --help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) programs+=("$(realpath "$1")"); shift ;;
+    esac
+done
+((${#programs[@]})) || programs=("$root/build/bin/slrender")
+work=$(mktemp -d "${TMPDIR:-/tmp}/mortar-bench.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+
+# The median of a hyperfine JSON export, in milliseconds.
+median_ms() { python3 -c 'import json, sys; print("%.1f" % (1000 * json.load(open(sys.argv[1]))["results"][0]["median"]))' "$1"; }
+
+# Peak resident memory (MB) of one run, from the kernel's accounting of the finished child.
+peak_mb() {
+    python3 -c 'import resource, subprocess, sys
+subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, check=True)
+print("%.1f" % (resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024))' "$@"
+}
+
+# The median of `slrender --stats`' write time (seconds) over `runs` renders, in milliseconds.
+write_ms() {
+    local program=$1 n=$2
+    shift 2
+    for ((i = 0; i < n; i++)); do
+        "$program" --stats "$@" | sed -nE 's/.*write ([0-9.]+) s.*/\1/p'
+    done | sort -n | awk '{ v[NR] = $1 } END { m = NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "%.1f\n", 1000 * m }'
+}
+
+bench() {  # name command...
+    local json=$work/$1.json
+    shift
+    hyperfine --style none --warmup 2 --runs "$runs" --export-json "$json" "$*" > /dev/null
+    median_ms "$json"
+}
+
+echo "slrender, whole process: medians of $runs runs (hyperfine), $(nproc) cores"
+printf '%-34s %10s %10s %10s %10s %12s %12s\n' program "--version" "MB" "brick 512" "marble 1k" "EXR 4k write" "PNG 1k write"
+for p in "${programs[@]}"; do
+    out=$work/out
+    version=$(bench version "$p" --version)
+    mb=$(peak_mb "$p" --version)
+    brick=$(bench brick "$p" --res 512 512 -o "$out.png")
+    marble=$(bench marble "$p" marble --res 1024 1024 --threads 2 -o "$out.png")
+    # The write of the marble at 4096x4096 as floats: three runs, each renders it first (seconds).
+    exr=$(write_ms "$p" 3 marble --res 4096 4096 --threads 2 -o "$out.exr")
+    png=$(write_ms "$p" "$runs" --res 1024 1024 --threads 2 -o "$out.png")
+    printf '%-34s %10s %10s %10s %10s %12s %12s\n' "$p" "$version ms" "$mb" "$brick ms" "$marble ms" "$exr ms" "$png ms"
+done
