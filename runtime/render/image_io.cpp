@@ -178,8 +178,10 @@ const Srgb8& srgb8() {
 
 // --- PNG --------------------------------------------------------------------------------------
 
-// zlib's fastest level with the Sub filter: on rendered images about as small as the default
-// level with adaptive filters, and several times faster (bench/whole_process.sh).
+// zlib's fastest level with the Up filter. Measured on the brick and the marble at 1024x1024
+// against level 6 with adaptive filters (what OpenImageIO wrote): a seventh (marble) to a quarter
+// (brick) of the time, files 1.15 to 1.9 times as large. Up is smaller and faster there than Sub
+// or Paeth; adaptive filtering at level 1 doubles the time for at most 5% smaller files.
 constexpr int kPngLevel = 1;
 
 struct PngSink {
@@ -231,7 +233,7 @@ bool write_png(PngSink& sink, const Image& image) {
     text.text = value;
     png_set_text(png, info, &text, 1);
     png_set_compression_level(png, kPngLevel);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
     png_write_info(png, info);
     for (int y = 0; y < image.height; ++y) {
         const float* from = image.rgb.data() + static_cast<size_t>(y) * w * 3;
