@@ -7,7 +7,8 @@
 # refuses to load without its programs (iconvert, oiiotool, ...), and the scripts use oiiotool.
 mortar_packages=(cmake g++ make re2c bison ccache pkg-config libglm-dev libfmt-dev libcli11-dev
                  libopenimageio-dev openimageio-tools libopencv-core-dev libgtest-dev libgmock-dev
-                 libbenchmark-dev libcpp-httplib-dev nlohmann-json3-dev libhwy-dev)
+                 libbenchmark-dev libcpp-httplib-dev nlohmann-json3-dev libhwy-dev libopenexr-dev libpng-dev
+                 hyperfine)
 # CI's other stages: the live preview's browser test (tests/browser/run.sh) and the sanitizer and
 # fuzz builds (tools/sanitize_and_fuzz.sh; libclang-rt-dev has libFuzzer and clang's sanitizers).
 mortar_ci_packages=(chromium clang libclang-rt-dev)
@@ -17,8 +18,9 @@ mortar_node_packages=(nodejs npm)
 # The documentation's scripts (docs/*.sh: oiiotool and a font for the labels), the study's charts
 # (bench/study/run.sh) and the README's examples (the Slurm recipe's bc).
 mortar_doc_packages=(openimageio-tools fonts-dejavu-core python3 python3-matplotlib bc)
-# The farm test (tests/farm/run.sh): a one-node Slurm cluster that runs the README's job array.
-mortar_farm_packages=(slurmctld slurmd munge)
+# The farm test (tests/farm/run.sh): a one-node Slurm cluster that runs the README's job array
+# (slurm-client has sbatch).
+mortar_farm_packages=(slurmctld slurmd slurm-client munge)
 mortar_all_packages=("${mortar_packages[@]}" "${mortar_ci_packages[@]}" "${mortar_node_packages[@]}"
                      "${mortar_doc_packages[@]}" "${mortar_farm_packages[@]}")
 
