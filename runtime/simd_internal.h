@@ -12,9 +12,19 @@ int target_index() noexcept;
 
 }  // namespace mortar::simd
 
+// The portable target's namespace: Highway builds EMU128 (four emulated lanes) where the compiler
+// handles it (clang) and the one-lane SCALAR target where it does not (GCC 12).
+#ifdef HWY_TARGETS
+#if HWY_TARGETS & HWY_EMU128
+#define MORTAR_SIMD_PORTABLE N_EMU128
+#else
+#define MORTAR_SIMD_PORTABLE N_SCALAR
+#endif
+#endif
+
 /// A kernel's table, in target order, from the function `NAME` in each per-target namespace.
 #define MORTAR_SIMD_TABLE(NAME)                                                                              \
     {                                                                                                        \
-        &::mortar::simd::N_SCALAR::NAME, &::mortar::simd::N_SSE4::NAME, &::mortar::simd::N_AVX2::NAME,       \
-            &::mortar::simd::N_AVX3::NAME                                                                    \
+        &::mortar::simd::MORTAR_SIMD_PORTABLE::NAME, &::mortar::simd::N_SSE4::NAME,                          \
+            &::mortar::simd::N_AVX2::NAME, &::mortar::simd::N_AVX3::NAME                                     \
     }
