@@ -140,12 +140,12 @@ template <float (*F)(const float*, const float*), int D, bool Periodic, bool Tri
 template <int D, bool Signed, bool Triple> void k_gradient_simd(Exec& x, const PInstr& in) {
     simd::Coords at;
     // Operand 1 is x, s or P; operand 2 is t or time. A uniform triple's components are adjacent.
-    const int first = D == 2 ? 1 : D;  // axes read from operand 1
-    for (int k = 0; k < first && k < 3; ++k) {
+    constexpr int kFromFirst = D == 2 ? 1 : D < 3 ? D : 3;  // axes read from operand 1
+    for (int k = 0; k < kFromFirst; ++k) {
         at.varying[k] = in.varying[1];
         at.p[k] = in.p[1] + (in.varying[1] ? k * N : k);
     }
-    if (D == 2 || D == 4) {
+    if constexpr (D == 2 || D == 4) {
         at.varying[D - 1] = in.varying[2];
         at.p[D - 1] = in.p[2];
     }

@@ -48,15 +48,14 @@ struct Axis {
 };
 HWY_INLINE Axis axis(DF d, DI di, VF x) {
     x = hn::IfThenElseZero(hn::IsFinite(x), x);
-    const VF ax = hn::Abs(x);
-    VF t = hn::ConvertTo(d, hn::ConvertTo(di, hn::IfThenElseZero(hn::Lt(ax, hn::Set(d, 8388608.0f)), x)));
+    const auto small = hn::Lt(hn::Abs(x), hn::Set(d, 8388608.0f));  // 2^23
+    VF t = hn::ConvertTo(d, hn::ConvertTo(di, hn::IfThenElseZero(small, x)));
     t = hn::Sub(t, hn::IfThenElseZero(hn::Gt(t, x), hn::Set(d, 1.0f)));
-    const VF b = hn::IfThenElse(hn::Lt(ax, hn::Set(d, 8388608.0f)), t, x);
-    const auto in_int = hn::RebindMask(di, hn::Lt(hn::Abs(b), hn::Set(d, 2147483648.0f)));
-    const VF b_small = hn::IfThenElseZero(hn::Lt(hn::Abs(b), hn::Set(d, 2147483648.0f)), b);
+    const VF b = hn::IfThenElse(small, t, x);
+    const auto in_int = hn::Lt(hn::Abs(b), hn::Set(d, 2147483648.0f));  // 2^31
     const VI mask255 = hn::Set(di, 255);
     Axis a;
-    a.lo = hn::IfThenElseZero(in_int, hn::And(hn::ConvertTo(di, b_small), mask255));
+    a.lo = hn::And(hn::ConvertTo(di, hn::IfThenElseZero(in_int, b)), mask255);
     a.hi = hn::And(hn::Add(a.lo, hn::Set(di, 1)), mask255);
     a.frac = hn::Sub(x, b);
     return a;

@@ -141,6 +141,12 @@ public:
             }
             std::error_code ec;
             if (!fs::is_regular_file(files[0], ec)) continue;
+            // A cube map's pattern is returned as it is: its faces are what was checked, and
+            // canonicalising the pattern would apply a '..' after '%s' to the text alone.
+            if (files.size() > 1) {
+                path = candidate.string();
+                return true;
+            }
             path = fs::weakly_canonical(candidate, ec).string();
             if (!ec) return true;
         }

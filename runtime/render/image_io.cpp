@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <ctime>
 #include <filesystem>
 #include <limits>
@@ -31,12 +32,6 @@
 namespace mortar::render {
 
 namespace {
-
-std::string extension(const std::string& path) {
-    std::string e = std::filesystem::path(path).extension().string();
-    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return e;
-}
 
 // --- the OpenImageIO plugin ---------------------------------------------------------------------
 
@@ -84,10 +79,18 @@ const OiioPlugin* oiio_plugin(std::string& error) {
             return;
         }
         auto entry = reinterpret_cast<MortarOiioPluginEntry>(dlsym(lib, kOiioPluginEntry));
-        const OiioPlugin* table = entry ? entry() : nullptr;
+        if (!entry) {
+            const char* e = dlerror();
+            why = fmt::format("'{}' is not an OpenImageIO plugin of Mortar (no {}: {})", file, kOiioPluginEntry,
+                              e ? e : "not found");
+            dlclose(lib);
+            return;
+        }
+        const OiioPlugin* table = entry();
         if (!table || table->version != kOiioPluginVersion) {
             why = fmt::format("'{}' is not an OpenImageIO plugin of this build of Mortar (version {}, expected {})", file,
                               table ? table->version : 0, kOiioPluginVersion);
+            dlclose(lib);
             return;
         }
         plugin = table;
@@ -198,7 +201,12 @@ void png_error_fn(png_structp png, png_const_charp message) {
 void png_warning_fn(png_structp, png_const_charp) {}
 void png_write_memory(png_structp png, png_bytep data, png_size_t size) {
     auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
-    sink->memory->insert(sink->memory->end(), data, data + size);
+    // No exception may cross libpng's C frames: running out of memory is a libpng error instead.
+    try {
+        sink->memory->insert(sink->memory->end(), data, data + size);
+    } catch (const std::bad_alloc&) {
+        png_error(png, "out of memory");
+    }
 }
 void png_flush_memory(png_structp) {}
 

@@ -3,7 +3,9 @@
 // the first time one of those is asked for, so a render that needs neither never loads OpenImageIO.
 #pragma once
 
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include "runtime/render/render.h"
@@ -36,6 +38,13 @@ struct OiioPlugin {
 inline float srgb_encode(float x) {
     x = x > 0 ? (x < 1 ? x : 1) : 0;
     return x <= 0.0031308f ? 12.92f * x : 1.055f * std::pow(x, 1.0f / 2.4f) - 0.055f;
+}
+
+/// A file name's extension, lower-case, with its dot ("" when it has none).
+inline std::string extension(const std::string& path) {
+    std::string e = std::filesystem::path(path).extension().string();
+    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return e;
 }
 
 /// True for the formats written as linear floats; the others are 8-bit sRGB. `ext` is lower-case

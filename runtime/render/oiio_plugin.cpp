@@ -261,12 +261,6 @@ private:
 
 bool can_write(const std::string& path) { return OIIO::ImageOutput::create(path) != nullptr; }
 
-std::string extension(const std::string& path) {
-    std::string e = std::filesystem::path(path).extension().string();
-    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return e;
-}
-
 bool write_image(const std::string& path, const Image& image, std::string& error) {
     auto out = OIIO::ImageOutput::create(path);
     if (!out) {
