@@ -33,3 +33,8 @@ target_compile_definitions(bench_study PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOUR
 add_test(NAME study_smoke
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study/run.sh --smoke --study $<TARGET_FILE:bench_study>
                  --out ${CMAKE_CURRENT_BINARY_DIR}/study_smoke)
+
+# The SIMD kernels alone, per point and target (runtime/simd_*.cpp).
+add_executable(bench_simd simd_bench.cpp)
+target_link_libraries(bench_simd PRIVATE mortar_runtime benchmark::benchmark)
+target_include_directories(bench_simd PRIVATE ${PROJECT_SOURCE_DIR})

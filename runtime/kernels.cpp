@@ -24,7 +24,6 @@ namespace {
 using bc::RegKind;
 using Selector = Kernel (*)(const PInstr& in, const SelectContext& c);
 
-template <auto F> Kernel lanes(const PInstr& in) { return Lanes<F>::select(in); }
 
 RegKind kind_at(const PInstr& in, const SelectContext& c, int i) { return c.program.regs[in.regs[i]].kind; }
 

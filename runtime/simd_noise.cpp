@@ -37,14 +37,14 @@ HWY_INLINE VF omega(DF d, VF t) {
 }
 
 // One axis of a cell: x made finite (NaN and infinities count as 0), its lattice floor, the
-// table index of that plane (the lattice wraps every 256) and of the next.
+// table index of that plane (the lattice wraps every 256).
 //  - floor: below 2^23 through int32 truncation (exact); above, every float is whole already.
 //    This is the scalar lattice_floor's result, with its sign of zero (floor(-0) is +0 there).
 //  - index: the low 8 bits of the whole number. Below 2^31 an int32's; at or above 2^31 a float
 //    is a multiple of 2^8, so 0, which is what the scalar int64 and fmod paths give as well.
 struct Axis {
     VF frac;
-    VI lo, hi;
+    VI lo;
 };
 HWY_INLINE Axis axis(DF d, DI di, VF x) {
     x = hn::IfThenElseZero(hn::IsFinite(x), x);
@@ -56,22 +56,19 @@ HWY_INLINE Axis axis(DF d, DI di, VF x) {
     const VI mask255 = hn::Set(di, 255);
     Axis a;
     a.lo = hn::And(hn::ConvertTo(di, hn::IfThenElseZero(in_int, b)), mask255);
-    a.hi = hn::And(hn::Add(a.lo, hn::Set(di, 1)), mask255);
     a.frac = hn::Sub(x, b);
     return a;
 }
 
-// The gradients of D components at table rows `at` (float offsets of 4-float rows), one vector
-// per component. Each lane's row is one 128-bit load; the rows are then transposed block by block
-// (four lanes a block), which is cheaper than a gather per component on the machines measured.
-template <int D> HWY_INLINE void fetch_gradients(DF d, const float* grad, VI at, VF* g) {
+// The gradients of D components at table rows `ix[lane]` (float offsets of 4-float rows), one
+// vector per component. Each lane's row is one 128-bit load; the rows are then transposed block by
+// block (four lanes a block), which is cheaper than a gather per component on the machines measured.
+template <int D> HWY_INLINE void fetch_gradients(DF d, const float* grad, const int32_t* ix, VF* g) {
 #if HWY_TARGET == HWY_SCALAR
-    // One lane, and no shuffles: a gather per component.
-    for (int k = 0; k < D; ++k) g[k] = hn::GatherIndex(d, grad, hn::Add(at, hn::Set(DI(), k)));
+    // One lane, and no shuffles.
+    for (int k = 0; k < D; ++k) g[k] = hn::Set(d, grad[ix[0] + k]);
 #else
     const hn::CappedTag<float, 4> d4;
-    HWY_ALIGN int32_t ix[HWY_MAX_BYTES / sizeof(float)];
-    hn::Store(at, DI(), ix);
     auto row = [&](int lane) { return hn::LoadU(d4, grad + ix[lane]); };
     // Vector `which` holds, in block j, the row of lane 4j + which.
     auto rows = [&](int which) -> VF {
@@ -98,18 +95,35 @@ template <int D> HWY_INLINE void fetch_gradients(DF d, const float* grad, VI at,
 #endif
 }
 
-// table[index] per lane: element by element through memory, which beats a gather instruction on
-// the machines measured.
-HWY_INLINE VI lookup(DI di, const int32_t* table, VI index) {
-#if HWY_TARGET == HWY_SCALAR
-    return hn::GatherIndex(di, table, index);
-#else
-    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(int32_t);
-    HWY_ALIGN int32_t ix[kMax], out[kMax];
-    hn::Store(index, di, ix);
-    for (size_t i = 0; i < hn::Lanes(di); ++i) out[i] = table[ix[i]];
-    return hn::Load(di, out);
-#endif
+// The gradient rows of a vector's 2^D corners, lane by lane in scalar code: the hash chain is a
+// chain of dependent table reads, which scalar loads do best (a vector's lookups would go through
+// memory element by element anyway, and reassembling them costs a store-forwarding stall a level).
+// The corner hashes are perm[i0 + perm[i1 + perm[i2 ...]]], the last axis innermost; corner c has
+// bit k set when it is the far end on axis k, and its row is grad_of_perm[i0 + hash of the rest].
+// The far index is lo + 1, not wrapped: both tables are doubled (512 entries), so entry 256 + j is
+// entry j, which is what the wrapped index reads.
+template <int D>
+HWY_INLINE void corner_rows(const int32_t (*lo)[HWY_MAX_BYTES / sizeof(float)], int lanes, const int32_t* perm,
+                            int32_t (*rows)[HWY_MAX_BYTES / sizeof(float)]) {
+    for (int l = 0; l < lanes; ++l) {
+        int32_t h[1 << (D - 1)];
+        h[0] = 0;
+        int count = 1;
+        for (int k = D - 1; k >= 1; --k) {
+            const int32_t base = lo[k][l];
+            for (int c = count - 1; c >= 0; --c) {
+                const int32_t hc = h[c];
+                h[2 * c + 1] = perm[base + 1 + hc];
+                h[2 * c] = perm[base + hc];
+            }
+            count *= 2;
+        }
+        const int32_t i0 = lo[0][l];
+        for (int high = 0; high < (1 << (D - 1)); ++high) {
+            rows[2 * high][l] = 4 * (i0 + h[high]);
+            rows[2 * high + 1][l] = 4 * (i0 + 1 + h[high]);
+        }
+    }
 }
 
 // Signed gradient noise of D dimensions at the points x[0..D-1].
@@ -123,36 +137,23 @@ template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::L
         w[k][0] = omega(d, off[k][0]);
         w[k][1] = omega(d, off[k][1]);
     }
-    // The corner hashes perm[i0 + perm[i1 + perm[i2 ...]]], the last axis innermost, as a tree
-    // (noise.cpp's corner_hashes) down to axis 1; axis 0's lookup is fused with the gradient's.
-    constexpr int kHigh = 1 << (D - 1);
-    VI h[kHigh];
-    h[0] = hn::Zero(di);
-    int count = 1;
-    for (int k = D - 1; k >= 1; --k) {
-        for (int c = count - 1; c >= 0; --c) {
-            const VI hc = h[c];
-            h[2 * c + 1] = lookup(di, t.perm, hn::Add(ax[k].hi, hc));
-            h[2 * c] = lookup(di, t.perm, hn::Add(ax[k].lo, hc));
-        }
-        count *= 2;
-    }
+    constexpr size_t kMax = HWY_MAX_BYTES / sizeof(float);
+    HWY_ALIGN int32_t lo[D][kMax];
+    HWY_ALIGN int32_t rows[1 << D][kMax];
+    for (int k = 0; k < D; ++k) hn::Store(ax[k].lo, di, lo[k]);
+    corner_rows<D>(lo, static_cast<int>(hn::Lanes(d)), t.perm, rows);
     const float* grad = t.grad_of_perm[D - 1];
     VF sum = hn::Zero(d);
-    for (int high = 0; high < kHigh; ++high) {
-        for (int bit0 = 0; bit0 < 2; ++bit0) {
-            const int c = 2 * high + bit0;  // corner c has bit k set when it is the far end on axis k
-            const VI at = hn::ShiftLeft<2>(hn::Add(bit0 ? ax[0].hi : ax[0].lo, h[high]));
-            VF g[D];
-            fetch_gradients<D>(d, grad, at, g);
-            VF weight = hn::Set(d, 1.0f), dot = hn::Zero(d);
-            for (int k = 0; k < D; ++k) {
-                const int b = (c >> k) & 1;
-                weight = hn::Mul(weight, w[k][b]);
-                dot = hn::Add(dot, hn::Mul(g[k], off[k][b]));
-            }
-            sum = hn::Add(sum, hn::Mul(weight, dot));
+    for (int c = 0; c < (1 << D); ++c) {
+        VF g[D];
+        fetch_gradients<D>(d, grad, rows[c], g);
+        VF weight = hn::Set(d, 1.0f), dot = hn::Zero(d);
+        for (int k = 0; k < D; ++k) {
+            const int b = (c >> k) & 1;
+            weight = hn::Mul(weight, w[k][b]);
+            dot = hn::Add(dot, hn::Mul(g[k], off[k][b]));
         }
+        sum = hn::Add(sum, hn::Mul(weight, dot));
     }
     return sum;
 }

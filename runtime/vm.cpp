@@ -422,7 +422,6 @@ void k_end(Exec&, const PInstr&) {}
 
 // --- kernel selection --------------------------------------------------------------------------
 
-template <auto F> Kernel lanes(const PInstr& in) { return Lanes<F>::select(in); }
 
 #define MORTAR_PREPARE(name) Kernel prepare_##name(const PInstr& in, RegKind k)
 MORTAR_PREPARE(MOV) { (void)in; (void)k; return &k_mov; }

@@ -10,6 +10,7 @@
 
 #include "runtime/noise.h"
 #include "runtime/rsl_math.h"
+#include "runtime/simd_internal.h"
 #include "runtime/vm.h"
 
 namespace mortar::vmi {
@@ -124,53 +125,55 @@ template <> inline void store_uniform<Mat4>(float* p, const Mat4& m) { std::memc
 
 // --- lane loops ----------------------------------------------------------------------------------
 
-/// Kernels for a pure function F applied lane by lane: operand 0 is the result, operands 1..k the
-/// arguments. One instantiation per pattern of uniform/varying arguments, so uniform operands are
-/// read as scalars inside the loop; a uniform result is computed once.
-template <auto F, class Sig = decltype(F)> struct Lanes;
+// Lanes<F> (runtime/lane_loops.inc) once per instruction set the SIMD kernels have (simd.h): the
+// portable build in lanes_scalar, then SSE4, AVX2 and AVX-512 builds, each compiled for its set
+// only in its own region, so nothing they emit is shared with code the baseline machine runs.
+// `lanes<F>(in)` picks the build for the target in use when the program is prepared.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define MORTAR_LANES_X86 1
+#endif
+#if defined(__clang__)
+#define MORTAR_TARGET_BEGIN(SET) _Pragma("clang attribute push(__attribute__((target(" #SET "))), apply_to = function)")
+#define MORTAR_TARGET_END _Pragma("clang attribute pop")
+#else
+#define MORTAR_TARGET_BEGIN(SET) _Pragma("GCC push_options") _Pragma(MORTAR_TARGET_STR(GCC target(SET)))
+#define MORTAR_TARGET_STR(X) #X
+#define MORTAR_TARGET_END _Pragma("GCC pop_options")
+#endif
 
-template <auto F, class R, class... A> struct Lanes<F, R (*)(A...)> {
-    static constexpr size_t K = sizeof...(A);
-    using Result = std::decay_t<R>;
+namespace lanes_scalar {
+#include "runtime/lane_loops.inc"
+}  // namespace lanes_scalar
+#ifdef MORTAR_LANES_X86
+MORTAR_TARGET_BEGIN("sse4.2")
+namespace lanes_sse4 {
+#include "runtime/lane_loops.inc"
+}  // namespace lanes_sse4
+MORTAR_TARGET_END
+MORTAR_TARGET_BEGIN("avx2")
+namespace lanes_avx2 {
+#include "runtime/lane_loops.inc"
+}  // namespace lanes_avx2
+MORTAR_TARGET_END
+MORTAR_TARGET_BEGIN("avx512f,avx512vl,avx512bw,avx512dq,prefer-vector-width=512")
+namespace lanes_avx512 {
+#include "runtime/lane_loops.inc"
+}  // namespace lanes_avx512
+MORTAR_TARGET_END
+#endif
 
-    template <unsigned VMask, size_t... I>
-    static void varying(Exec& x, const PInstr& in, std::index_sequence<I...>) {
-        float* d = in.p[0];
-        const int n = x.n;
-        if (x.full) {
-            for (int i = 0; i < n; ++i)
-                Lane<Result>::store(d, i, F(Lane<std::decay_t<A>>::template load<((VMask >> I) & 1) != 0>(in.p[I + 1], i)...));
-        } else {
-            const uint8_t* m = x.mask;
-            for (int i = 0; i < n; ++i)
-                Lane<Result>::store_masked(
-                    d, i, F(Lane<std::decay_t<A>>::template load<((VMask >> I) & 1) != 0>(in.p[I + 1], i)...), m[i]);
-        }
+/// The kernel of the lane loop for F and these operands, built for the SIMD target in use.
+template <auto F> Kernel lanes(const PInstr& in) {
+#ifdef MORTAR_LANES_X86
+    switch (simd::target_index()) {
+    case 1: return lanes_sse4::Lanes<F>::select(in);
+    case 2: return lanes_avx2::Lanes<F>::select(in);
+    case 3: return lanes_avx512::Lanes<F>::select(in);
+    default: break;
     }
-    template <unsigned VMask> static void varying_kernel(Exec& x, const PInstr& in) {
-        varying<VMask>(x, in, std::index_sequence_for<A...>{});
-    }
-    template <size_t... I> static void uniform(const PInstr& in, std::index_sequence<I...>) {
-        store_uniform<Result>(in.p[0], F(Lane<std::decay_t<A>>::template load<false>(in.p[I + 1], 0)...));
-    }
-    static void uniform_kernel(Exec&, const PInstr& in) { uniform(in, std::index_sequence_for<A...>{}); }
-
-    template <unsigned... M> static constexpr std::array<Kernel, sizeof...(M)> table(std::integer_sequence<unsigned, M...>) {
-        return {&varying_kernel<M>...};
-    }
-    /// The kernel for these operands (in.varying[0] is the result's uniformity).
-    static Kernel select(const PInstr& in) {
-        if (!in.varying[0]) return &uniform_kernel;
-        static constexpr auto kTable = table(std::make_integer_sequence<unsigned, (1u << K)>{});
-        unsigned mask = 0;
-        // Written without the member K: GCC 12 miscompiles `i < K` here under -fsanitize=undefined.
-        for (unsigned i = 0; i < static_cast<unsigned>(sizeof...(A)); ++i)
-            if (in.varying[i + 1]) mask |= 1u << i;
-        return kTable[mask];
-    }
-};
-
-template <auto F, class R, class... A> struct Lanes<F, R (*)(A...) noexcept> : Lanes<F, R (*)(A...)> {};
+#endif
+    return lanes_scalar::Lanes<F>::select(in);
+}
 
 /// Calls `fn(lane)` for each active lane, in lane order.
 template <class Fn> void for_active(const Exec& x, Fn fn) {

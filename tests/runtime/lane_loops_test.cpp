@@ -1,0 +1,167 @@
+// The VM's lane loops (runtime/lane_loops.inc), built once per SIMD target: every target gives,
+// lane for lane and bit for bit, what the scalar library function gives, over special values
+// (signed zeros, denormals, the float limits, infinities, NaN), on a whole grid and a partial one,
+// with every lane running and under a varying condition (masked lanes keep their values).
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "compiler/frontend.h"
+#include "runtime/rsl_math.h"
+#include "runtime/simd.h"
+#include "runtime/vm.h"
+
+namespace {
+
+namespace rsl = mortar::rsl;
+using mortar::kGridSize;
+using Vec3 = rsl::Vec3;
+
+uint32_t bits(float f) {
+    uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return b;
+}
+
+struct TargetScope {
+    ~TargetScope() {
+        std::string error;
+        mortar::simd::use_target("best", error);
+    }
+};
+
+// Per-lane operands: special values first, then random magnitudes of both signs.
+std::vector<float> operands(uint32_t seed) {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, -0.5f, 2.0f, 3.0f, -3.0f, 1e-3f, 7.25f, 1e20f, -1e20f,
+                             8388608.0f, -8388609.0f, std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(),
+                             std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::min(), kInf, -kInf,
+                             std::numeric_limits<float>::quiet_NaN(), std::nextafter(1.0f, 0.0f), 100.0f, -0.75f};
+    std::mt19937 rng(seed);
+    std::vector<float> v(special, special + sizeof special / sizeof special[0]);
+    std::shuffle(v.begin(), v.end(), rng);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    std::uniform_int_distribution<int> scale(-6, 8);
+    while (v.size() < static_cast<size_t>(kGridSize)) v.push_back(unit(rng) * std::ldexp(1.0f, scale(rng)));
+    return v;
+}
+
+struct Case {
+    const char* expr;  // RSL, of the float operands a, b, c
+    std::function<float(float, float, float)> expected;
+};
+
+// Each expression beside the library function that defines it (runtime/rsl_math.h).
+const std::vector<Case>& cases() {
+    static const std::vector<Case> k = {
+        {"a + b", [](float a, float b, float) { return a + b; }},
+        {"a - b", [](float a, float b, float) { return a - b; }},
+        {"a * b", [](float a, float b, float) { return a * b; }},
+        {"a / b", [](float a, float b, float) { return rsl::safe_div(a, b); }},
+        {"-a", [](float a, float, float) { return -a; }},
+        {"a < b", [](float a, float b, float) { return a < b ? 1.0f : 0.0f; }},
+        {"a >= b", [](float a, float b, float) { return a >= b ? 1.0f : 0.0f; }},
+        {"a == b", [](float a, float b, float) { return a == b ? 1.0f : 0.0f; }},
+        {"a != b", [](float a, float b, float) { return a != b ? 1.0f : 0.0f; }},
+        {"(a > b) ? a : c", [](float a, float b, float c) { return a > b ? a : c; }},
+        {"abs(a)", [](float a, float, float) { return rsl::abs(a); }},
+        {"floor(a)", [](float a, float, float) { return rsl::floor(a); }},
+        {"ceil(a)", [](float a, float, float) { return rsl::ceil(a); }},
+        {"round(a)", [](float a, float, float) { return rsl::round(a); }},
+        {"sign(a)", [](float a, float, float) { return rsl::sign(a); }},
+        {"mod(a, b)", [](float a, float b, float) { return rsl::mod(a, b); }},
+        {"min(a, b)", [](float a, float b, float) { return rsl::min(a, b); }},
+        {"max(a, b)", [](float a, float b, float) { return rsl::max(a, b); }},
+        {"clamp(a, b, c)", [](float a, float b, float c) { return rsl::clamp(a, b, c); }},
+        {"step(a, b)", [](float a, float b, float) { return rsl::step(a, b); }},
+        {"smoothstep(a, b, c)", [](float a, float b, float c) { return rsl::smoothstep(a, b, c); }},
+        {"mix(a, b, c)", [](float a, float b, float c) { return rsl::mix(a, b, c); }},
+        {"sqrt(a)", [](float a, float, float) { return rsl::sqrt(a); }},
+        {"inversesqrt(a)", [](float a, float, float) { return rsl::inversesqrt(a); }},
+        {"pow(a, b)", [](float a, float b, float) { return rsl::pow(a, b); }},
+        {"exp(a)", [](float a, float, float) { return rsl::exp(a); }},
+        {"log(a)", [](float a, float, float) { return rsl::log(a); }},
+        {"sin(a)", [](float a, float, float) { return rsl::sin(a); }},
+        {"cos(a)", [](float a, float, float) { return rsl::cos(a); }},
+        {"atan(a, b)", [](float a, float b, float) { return rsl::atan(a, b); }},
+        {"radians(a)", [](float a, float, float) { return rsl::radians(a); }},
+        {"filteredpulse(a, b, c, 0.25)", [](float a, float b, float c) { return rsl::filteredpulse(a, b, c, 0.25f); }},
+        {"length(vector(a, b, c))", [](float a, float b, float c) { return rsl::length(Vec3(a, b, c)); }},
+        {"xcomp(normalize(vector(a, b, c)))", [](float a, float b, float c) { return rsl::normalize(Vec3(a, b, c)).x; }},
+        {"zcomp(vector(a, b, 1) / c)", [](float a, float b, float c) { return rsl::safe_div(Vec3(a, b, 1.0f), c).z; }},
+        {"ycomp(vector(a, b, c) ^ vector(c, a, b))",
+         [](float a, float b, float c) { return rsl::cross(Vec3(a, b, c), Vec3(c, a, b)).y; }},
+        {"vector(a, b, c) . vector(b, c, a)", [](float a, float b, float c) { return rsl::dot(Vec3(a, b, c), Vec3(b, c, a)); }},
+        {"comp(mix(color(a, b, c), color(c, b, a), b), 1)",
+         [](float a, float b, float c) { return rsl::mix(Vec3(a, b, c), Vec3(c, b, a), b).y; }},
+    };
+    return k;
+}
+
+mortar::bc::Program compile(const std::string& source) {
+    mortar::FrontEnd fe;
+    EXPECT_TRUE(fe.run_text("lanes.sl", source, {})) << fe.report();
+    mortar::bc::Program prog;
+    EXPECT_TRUE(fe.generate(prog)) << fe.report();
+    return prog;
+}
+
+// r = EXPR at every lane, then (masked) r = EXPR of the operands rotated where b > a; the result
+// checked against the library function, lane by lane, on each target and a whole and a ragged grid.
+TEST(LaneLoops, EveryTargetGivesTheLibraryFunctionsBitsLaneForLane) {
+    TargetScope restore;
+    const std::vector<float> A = operands(1), B = operands(2), C = operands(3);
+    for (const Case& k : cases()) {
+        const std::string src = fmt::format(R"(
+surface t(varying float a = 0; varying float b = 0; varying float c = 0;
+          output varying float r = 0; output varying float m = 0;) {{
+    float x = a, y = b, z = c;
+    r = {0};
+    m = c;
+    if (b > a) {{
+        a = y; b = z; c = x;
+        m = {0};
+    }}
+}}
+)", k.expr);
+        const mortar::bc::Program prog = compile(src);
+        for (const std::string& target : mortar::simd::available_targets()) {
+            std::string error;
+            ASSERT_TRUE(mortar::simd::use_target(target, error)) << error;
+            auto vm = mortar::Vm::create(prog, error);
+            ASSERT_TRUE(vm) << error;
+            for (auto [w, h] : {std::pair{16, 16}, std::pair{13, 11}}) {
+                ASSERT_TRUE(vm->set_param("a", A.data(), A.size()));
+                ASSERT_TRUE(vm->set_param("b", B.data(), B.size()));
+                ASSERT_TRUE(vm->set_param("c", C.data(), C.size()));
+                ASSERT_TRUE(vm->run(w, h, error)) << error;
+                const float* r = vm->param("r");
+                const float* m = vm->param("m");
+                int wrong = 0;
+                for (int i = 0; i < w * h; ++i) {
+                    const float a = A[static_cast<size_t>(i)], b = B[static_cast<size_t>(i)], c = C[static_cast<size_t>(i)];
+                    const float want_r = k.expected(a, b, c);
+                    const float want_m = b > a ? k.expected(b, c, a) : c;
+                    if (bits(r[i]) != bits(want_r) || bits(m[i]) != bits(want_m)) {
+                        if (++wrong <= 3)
+                            ADD_FAILURE() << k.expr << " on " << target << " (" << w << "x" << h << ") lane " << i << ": a=" << a
+                                          << " b=" << b << " c=" << c << ": r=" << r[i] << " want " << want_r << ", m=" << m[i]
+                                          << " want " << want_m;
+                    }
+                }
+                EXPECT_EQ(wrong, 0) << k.expr << " on " << target;
+            }
+        }
+    }
+}
+
+}  // namespace
