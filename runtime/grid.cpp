@@ -10,54 +10,76 @@ namespace mortar {
 
 namespace {
 
-struct Point {
-    float u, v;
+// How a global the shader uses is filled at each point of a tile.
+enum class Fill : uint8_t { U, V, P, I, Constant };
+
+struct Bound {
+    float* storage = nullptr;
+    bool varying = false;
+    int comps = 0;
+    Fill fill = Fill::Constant;
+    std::array<float, 3> value{};  // Fill::Constant
 };
 
-// Fills every global the shader uses for the points of one tile.
-void bind_globals(Vm& vm, const std::vector<Point>& pts, int w, int h) {
+// The globals the shader uses and what each holds, looked up once per grid (by name, through the
+// VM), so that a tile only writes numbers.
+std::vector<Bound> bind_plan(Vm& vm, int w, int h) {
     const float du = w > 1 ? 1.0f / static_cast<float>(w - 1) : 1.0f;
     const float dv = h > 1 ? 1.0f / static_cast<float>(h - 1) : 1.0f;
-    auto fill = [&](const char* name, auto value_at) {
-        float* g = vm.global(name);
-        if (!g) return;
-        bool varying = vm.global_is_varying(name);
-        size_t lanes = varying ? pts.size() : 1;
-        int comps = 0;
-        for (const auto& gl : vm.program().globals)
-            if (vm.program().str(gl.name) == name) comps = bc::components(vm.program().regs[gl.reg].kind);
-        for (size_t i = 0; i < lanes; ++i) {
-            std::array<float, 3> v = value_at(pts[i]);
-            for (int c = 0; c < comps; ++c) g[varying ? i + static_cast<size_t>(c) * kGridSize : static_cast<size_t>(c)] = v[static_cast<size_t>(c)];
-        }
-    };
     using A = std::array<float, 3>;
-    fill("u", [](Point p) { return A{p.u, 0, 0}; });
-    fill("v", [](Point p) { return A{p.v, 0, 0}; });
-    fill("s", [](Point p) { return A{p.u, 0, 0}; });
-    fill("t", [](Point p) { return A{p.v, 0, 0}; });
-    fill("du", [&](Point) { return A{du, 0, 0}; });
-    fill("dv", [&](Point) { return A{dv, 0, 0}; });
-    fill("P", [](Point p) { return A{p.u, p.v, 0}; });
-    fill("Ps", [](Point p) { return A{p.u, p.v, 0}; });
-    fill("dPdu", [](Point) { return A{1, 0, 0}; });
-    fill("dPdv", [](Point) { return A{0, 1, 0}; });
-    fill("N", [](Point) { return A{0, 0, -1}; });
-    fill("Ng", [](Point) { return A{0, 0, -1}; });
-    fill("E", [](Point) { return A{0, 0, -1}; });
-    fill("I", [](Point p) { return A{p.u, p.v, 1}; });
-    fill("Cs", [](Point) { return A{1, 1, 1}; });
-    fill("Os", [](Point) { return A{1, 1, 1}; });
-    fill("Ci", [](Point) { return A{0, 0, 0}; });
-    fill("Oi", [](Point) { return A{0, 0, 0}; });
-    fill("L", [](Point) { return A{0, 0, 0}; });
-    fill("Cl", [](Point) { return A{0, 0, 0}; });
-    fill("Ol", [](Point) { return A{0, 0, 0}; });
-    fill("ncomps", [](Point) { return A{3, 0, 0}; });
-    fill("alpha", [](Point) { return A{1, 0, 0}; });
-    fill("time", [](Point) { return A{0, 0, 0}; });
-    fill("dtime", [](Point) { return A{0, 0, 0}; });
-    fill("dPdtime", [](Point) { return A{0, 0, 0}; });
+    struct Default {
+        const char* name;
+        Fill fill;
+        A value;
+    };
+    const Default defaults[] = {
+        {"u", Fill::U, {}},           {"v", Fill::V, {}},           {"s", Fill::U, {}},           {"t", Fill::V, {}},
+        {"du", Fill::Constant, {du}}, {"dv", Fill::Constant, {dv}}, {"P", Fill::P, {}},           {"Ps", Fill::P, {}},
+        {"dPdu", Fill::Constant, {1, 0, 0}}, {"dPdv", Fill::Constant, {0, 1, 0}}, {"N", Fill::Constant, {0, 0, -1}},
+        {"Ng", Fill::Constant, {0, 0, -1}},  {"E", Fill::Constant, {0, 0, -1}},   {"I", Fill::I, {}},
+        {"Cs", Fill::Constant, {1, 1, 1}},   {"Os", Fill::Constant, {1, 1, 1}},   {"Ci", Fill::Constant, {}},
+        {"Oi", Fill::Constant, {}},          {"L", Fill::Constant, {}},           {"Cl", Fill::Constant, {}},
+        {"Ol", Fill::Constant, {}},          {"ncomps", Fill::Constant, {3}},     {"alpha", Fill::Constant, {1}},
+        {"time", Fill::Constant, {}},        {"dtime", Fill::Constant, {}},       {"dPdtime", Fill::Constant, {}},
+    };
+    std::vector<Bound> plan;
+    for (const Default& d : defaults) {
+        Bound b;
+        b.storage = vm.global(d.name);
+        if (!b.storage) continue;
+        b.varying = vm.global_is_varying(d.name);
+        for (const auto& gl : vm.program().globals)
+            if (vm.program().str(gl.name) == d.name) b.comps = bc::components(vm.program().regs[gl.reg].kind);
+        b.fill = d.fill;
+        b.value = d.value;
+        plan.push_back(b);
+    }
+    return plan;
+}
+
+// Fills the planned globals for the n points of one tile at (u[i], v[i]).
+void bind_globals(const std::vector<Bound>& plan, const float* u, const float* v, int n) {
+    for (const Bound& b : plan) {
+        const int lanes = b.varying ? n : 1;
+        float* g = b.storage;
+        const size_t stride = b.varying ? static_cast<size_t>(kGridSize) : 1;
+        auto component = [&](int c) { return g + static_cast<size_t>(c) * stride; };
+        auto fill = [&](int c, float x) { std::fill(component(c), component(c) + lanes, x); };
+        auto copy = [&](int c, const float* from) { std::copy(from, from + lanes, component(c)); };
+        switch (b.fill) {
+        case Fill::U: copy(0, u); break;
+        case Fill::V: copy(0, v); break;
+        case Fill::P:
+        case Fill::I:
+            copy(0, u);
+            if (b.comps > 1) copy(1, v);
+            if (b.comps > 2) fill(2, b.fill == Fill::I ? 1.0f : 0.0f);
+            break;
+        case Fill::Constant:
+            for (int c = 0; c < b.comps; ++c) fill(c, b.value[static_cast<size_t>(c)]);
+            break;
+        }
+    }
 }
 
 // Where to read a captured name: a global or a parameter, its register and its layout.
@@ -109,16 +131,19 @@ bool run_grid(const bc::Program& program, const GridOptions& opt, GridResult& re
         result.values.emplace_back(c.name, std::vector<float>(static_cast<size_t>(opt.width * opt.height * c.comps)));
     const float su = opt.width > 1 ? 1.0f / static_cast<float>(opt.width - 1) : 0.0f;
     const float sv = opt.height > 1 ? 1.0f / static_cast<float>(opt.height - 1) : 0.0f;
+    const std::vector<Bound> plan = bind_plan(*vm, opt.width, opt.height);
+    std::array<float, kGridSize> tile_u{}, tile_v{};
     uint32_t tile_index = 0;
     for (int ty = 0; ty < opt.height; ty += opt.tile_height) {
         for (int tx = 0; tx < opt.width; tx += opt.tile_width) {
             int w = std::min(opt.tile_width, opt.width - tx);
             int h = std::min(opt.tile_height, opt.height - ty);
-            std::vector<Point> pts;
             for (int j = 0; j < h; ++j)
-                for (int i = 0; i < w; ++i)
-                    pts.push_back(Point{static_cast<float>(tx + i) * su, static_cast<float>(ty + j) * sv});
-            bind_globals(*vm, pts, opt.width, opt.height);
+                for (int i = 0; i < w; ++i) {
+                    tile_u[static_cast<size_t>(j * w + i)] = static_cast<float>(tx + i) * su;
+                    tile_v[static_cast<size_t>(j * w + i)] = static_cast<float>(ty + j) * sv;
+                }
+            bind_globals(plan, tile_u.data(), tile_v.data(), w * h);
             vm->clear_params();
             for (const auto& [name, values] : opt.params) {
                 if (!vm->set_param(name, values.data(), values.size())) {
