@@ -95,37 +95,6 @@ template <int D> HWY_INLINE void fetch_gradients(DF d, const float* grad, const 
 #endif
 }
 
-// The gradient rows of a vector's 2^D corners, lane by lane in scalar code: the hash chain is a
-// chain of dependent table reads, which scalar loads do best (a vector's lookups would go through
-// memory element by element anyway, and reassembling them costs a store-forwarding stall a level).
-// The corner hashes are perm[i0 + perm[i1 + perm[i2 ...]]], the last axis innermost; corner c has
-// bit k set when it is the far end on axis k, and its row is grad_of_perm[i0 + hash of the rest].
-// The far index is lo + 1, not wrapped: both tables are doubled (512 entries), so entry 256 + j is
-// entry j, which is what the wrapped index reads.
-template <int D>
-HWY_INLINE void corner_rows(const int32_t (*lo)[HWY_MAX_BYTES / sizeof(float)], int lanes, const int32_t* perm,
-                            int32_t (*rows)[HWY_MAX_BYTES / sizeof(float)]) {
-    for (int l = 0; l < lanes; ++l) {
-        int32_t h[1 << (D - 1)];
-        h[0] = 0;
-        int count = 1;
-        for (int k = D - 1; k >= 1; --k) {
-            const int32_t base = lo[k][l];
-            for (int c = count - 1; c >= 0; --c) {
-                const int32_t hc = h[c];
-                h[2 * c + 1] = perm[base + 1 + hc];
-                h[2 * c] = perm[base + hc];
-            }
-            count *= 2;
-        }
-        const int32_t i0 = lo[0][l];
-        for (int high = 0; high < (1 << (D - 1)); ++high) {
-            rows[2 * high][l] = 4 * (i0 + h[high]);
-            rows[2 * high + 1][l] = 4 * (i0 + 1 + h[high]);
-        }
-    }
-}
-
 // Signed gradient noise of D dimensions at the points x[0..D-1].
 template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::Lattice& t) {
     Axis ax[D];
@@ -137,11 +106,32 @@ template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::L
         w[k][0] = omega(d, off[k][0]);
         w[k][1] = omega(d, off[k][1]);
     }
+    // The corner hashes perm[i0 + perm[i1 + perm[i2 ...]]], the last axis innermost, as a tree
+    // down to axis 1 (noise.cpp's corner_hashes), one gather per table read; axis 0's lookup is
+    // fused with the gradient's. The far index is lo + 1, not wrapped: both tables are doubled
+    // (512 entries), so entry 256 + j is entry j, which is what the wrapped index would read.
+    // Every corner's row offset is stored before any row is fetched: fetching right after the
+    // store stalls on store forwarding.
+    constexpr int kHigh = 1 << (D - 1);
+    VI h[kHigh];
+    h[0] = hn::Zero(di);
+    int count = 1;
+    for (int k = D - 1; k >= 1; --k) {
+        const VI lo = ax[k].lo, hi = hn::Add(ax[k].lo, hn::Set(di, 1));
+        for (int c = count - 1; c >= 0; --c) {
+            const VI hc = h[c];
+            h[2 * c + 1] = hn::GatherIndex(di, t.perm, hn::Add(hi, hc));
+            h[2 * c] = hn::GatherIndex(di, t.perm, hn::Add(lo, hc));
+        }
+        count *= 2;
+    }
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(float);
-    HWY_ALIGN int32_t lo[D][kMax];
     HWY_ALIGN int32_t rows[1 << D][kMax];
-    for (int k = 0; k < D; ++k) hn::Store(ax[k].lo, di, lo[k]);
-    corner_rows<D>(lo, static_cast<int>(hn::Lanes(d)), t.perm, rows);
+    const VI i0 = ax[0].lo, i1 = hn::Add(ax[0].lo, hn::Set(di, 1));
+    for (int high = 0; high < kHigh; ++high) {
+        hn::Store(hn::ShiftLeft<2>(hn::Add(i0, h[high])), di, rows[2 * high]);
+        hn::Store(hn::ShiftLeft<2>(hn::Add(i1, h[high])), di, rows[2 * high + 1]);
+    }
     const float* grad = t.grad_of_perm[D - 1];
     VF sum = hn::Zero(d);
     for (int c = 0; c < (1 << D); ++c) {
