@@ -38,3 +38,8 @@ add_test(NAME study_smoke
 add_executable(bench_simd simd_bench.cpp)
 target_link_libraries(bench_simd PRIVATE mortar_runtime benchmark::benchmark)
 target_include_directories(bench_simd PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The accuracy of the library's own sin and cos against long double (docs/architecture.md's table).
+add_executable(math_accuracy math_accuracy.cpp)
+target_link_libraries(math_accuracy PRIVATE glm::glm)
+target_include_directories(math_accuracy PRIVATE ${PROJECT_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,74 @@
 #include "compiler/frontend.h"
 #include "runtime/grid.h"
 #include "runtime/simd.h"
+#include "runtime/simd_internal.h"
+#include "runtime/target_region.h"
 #include "runtime/vm.h"
+
+// The equal-work shaders in native C++, once per SIMD target (bench/equal_work_native.inc).
+namespace native_eq {
+namespace rsl = mortar::rsl;
+namespace simd = mortar::simd;
+constexpr int kGrid = mortar::kGridSize;
+namespace base {
+#include "bench/equal_work_native.inc"
+}  // namespace base
+#ifdef MORTAR_LANES_X86
+MORTAR_TARGET_BEGIN(MORTAR_SET_SSE4)
+namespace sse4 {
+#include "bench/equal_work_native.inc"
+}  // namespace sse4
+MORTAR_TARGET_END
+MORTAR_TARGET_BEGIN(MORTAR_SET_AVX2)
+namespace avx2 {
+#include "bench/equal_work_native.inc"
+}  // namespace avx2
+MORTAR_TARGET_END
+MORTAR_TARGET_BEGIN(MORTAR_SET_AVX512)
+namespace avx512 {
+#include "bench/equal_work_native.inc"
+}  // namespace avx512
+MORTAR_TARGET_END
+#endif
+
+using Shader = void (*)(const float* u, const float* v, int n, float* ci);
+struct Builds {
+    Shader at[mortar::simd::kTargets];
+};
+#ifdef MORTAR_LANES_X86
+#define MORTAR_NATIVE_BUILDS(NAME) \
+    ::native_eq::Builds { {&::native_eq::base::NAME, &::native_eq::sse4::NAME, &::native_eq::avx2::NAME, &::native_eq::avx512::NAME} }
+#else
+#define MORTAR_NATIVE_BUILDS(NAME) \
+    ::native_eq::Builds { {&::native_eq::base::NAME, &::native_eq::base::NAME, &::native_eq::base::NAME, &::native_eq::base::NAME} }
+#endif
+
+// Runs `fn` over a side_u x side_v grid in 16x16 tiles with u and v as slrun's runner sets them;
+// `ci`, if given, receives Ci point-major.
+void run(Shader fn, int side_u, int side_v, std::vector<float>* ci, float& checksum) {
+    const float su = side_u > 1 ? 1.0f / static_cast<float>(side_u - 1) : 0.0f;
+    const float sv = side_v > 1 ? 1.0f / static_cast<float>(side_v - 1) : 0.0f;
+    alignas(64) float u[kGrid], v[kGrid], out[3 * kGrid];
+    if (ci) ci->assign(static_cast<size_t>(side_u * side_v * 3), 0.0f);
+    for (int ty = 0; ty < side_v; ty += 16)
+        for (int tx = 0; tx < side_u; tx += 16) {
+            const int w = std::min(16, side_u - tx), h = std::min(16, side_v - ty);
+            for (int j = 0; j < h; ++j)
+                for (int i = 0; i < w; ++i) {
+                    u[j * w + i] = static_cast<float>(tx + i) * su;
+                    v[j * w + i] = static_cast<float>(ty + j) * sv;
+                }
+            fn(u, v, w * h, out);
+            checksum += out[0];
+            if (ci)
+                for (int j = 0; j < h; ++j)
+                    for (int i = 0; i < w; ++i)
+                        for (int c = 0; c < 3; ++c)
+                            (*ci)[static_cast<size_t>(((ty + j) * side_u + tx + i) * 3 + c)] = out[j * w + i + c * kGrid];
+        }
+}
+
+}  // namespace native_eq
 
 namespace {
 
@@ -145,23 +213,78 @@ double ns_per_point(const mortar::bc::Program& prog, int reps) {
     return (median(large) - median(small)) / (3.0 * 1024 * 1024) * 1e9;
 }
 
+// Nanoseconds per point of the native build for the current target, measured as the VM is.
+double native_ns_per_point(const native_eq::Builds& b, int reps) {
+    const native_eq::Shader fn = b.at[mortar::simd::target_index()];
+    float checksum = 0;
+    auto seconds = [&](int side) {
+        auto t0 = std::chrono::steady_clock::now();
+        native_eq::run(fn, side, side, nullptr, checksum);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    std::vector<double> small, large;
+    for (int i = 0; i < reps; ++i) {
+        small.push_back(seconds(1024));
+        large.push_back(seconds(2048));
+    }
+    benchmark::DoNotOptimize(checksum);
+    return (median(large) - median(small)) / (3.0 * 1024 * 1024) * 1e9;
+}
+
+// Values where the VM's Ci and the native build's differ (bits), on a 70 x 45 grid (ragged tiles).
+int native_mismatches(const mortar::bc::Program& prog, const native_eq::Builds& b) {
+    mortar::GridOptions opt;
+    opt.width = 70;
+    opt.height = 45;
+    opt.capture = {"Ci"};
+    mortar::GridResult r;
+    std::string error;
+    if (!mortar::run_grid(prog, opt, r, error)) {
+        std::fprintf(stderr, "%s\n", error.c_str());
+        std::exit(1);
+    }
+    std::vector<float> ci;
+    float checksum = 0;
+    native_eq::run(b.at[mortar::simd::target_index()], opt.width, opt.height, &ci, checksum);
+    const std::vector<float>& vm = r.values[0].second;
+    int wrong = 0;
+    for (size_t i = 0; i < ci.size(); ++i) wrong += std::memcmp(&ci[i], &vm[i], sizeof(float)) != 0;
+    return wrong;
+}
+
 void equal_work_table() {
     const std::string root = MORTAR_SOURCE_DIR;
-    const std::pair<const char*, std::string> shaders[] = {
-        {"flat", root + "/bench/shaders/equal_work/flat.sl"},     {"brick", root + "/bench/shaders/equal_work/brick.sl"},
-        {"wood", root + "/bench/shaders/equal_work/wood.sl"},     {"marble", root + "/bench/shaders/equal_work/marble.sl"},
-        {"fractalsum", root + "/shaders/fractalsum.sl"},          {"wood_noise", root + "/shaders/wood_noise.sl"}};
+    struct Row {
+        const char* name;
+        std::string path;
+        const native_eq::Builds* native;
+    };
+    static const native_eq::Builds flat = MORTAR_NATIVE_BUILDS(flat), brick = MORTAR_NATIVE_BUILDS(brick),
+                                   wood = MORTAR_NATIVE_BUILDS(wood), marble = MORTAR_NATIVE_BUILDS(marble);
+    const Row rows[] = {{"flat", root + "/bench/shaders/equal_work/flat.sl", &flat},
+                        {"brick", root + "/bench/shaders/equal_work/brick.sl", &brick},
+                        {"wood", root + "/bench/shaders/equal_work/wood.sl", &wood},
+                        {"marble", root + "/bench/shaders/equal_work/marble.sl", &marble},
+                        {"fractalsum", root + "/shaders/fractalsum.sl", nullptr},
+                        {"wood_noise", root + "/shaders/wood_noise.sl", nullptr}};
     std::string error;
     std::vector<std::string> targets = mortar::simd::available_targets();
-    std::printf("\nequal-work shaders, ns per point, one thread (medians of 3; best = %s)\n", targets.back().c_str());
-    std::printf("%-12s %10s %10s %8s\n", "shader", "scalar", "best", "ratio");
-    for (const auto& [name, path] : shaders) {
-        const mortar::bc::Program prog = compile(path);
+    std::printf("\nequal-work shaders, ns per point, one thread (medians of 3; best = %s; native: the same shader in C++\n"
+                "on the best target, batched over the grid like the VM, with the same kernels)\n", targets.back().c_str());
+    std::printf("%-12s %10s %10s %8s %10s %10s %10s\n", "shader", "scalar", "best", "ratio", "native", "VM/native", "mismatch");
+    for (const Row& row : rows) {
+        const mortar::bc::Program prog = compile(row.path);
         mortar::simd::use_target("scalar", error);
         const double scalar = ns_per_point(prog, 3);
         mortar::simd::use_target("best", error);
         const double best = ns_per_point(prog, 3);
-        std::printf("%-12s %10.1f %10.1f %8.2f\n", name, scalar, best, scalar / best);
+        if (row.native) {
+            const double native = native_ns_per_point(*row.native, 3);
+            std::printf("%-12s %10.1f %10.1f %8.2f %10.1f %10.2f %10d\n", row.name, scalar, best, scalar / best, native,
+                        best / native, native_mismatches(prog, *row.native));
+        } else {
+            std::printf("%-12s %10.1f %10.1f %8.2f %10s %10s %10s\n", row.name, scalar, best, scalar / best, "-", "-", "-");
+        }
     }
 }
 

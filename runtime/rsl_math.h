@@ -32,6 +32,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string_view>
 
@@ -231,8 +232,63 @@ inline float radians(float deg) noexcept { return deg * 0.0174532925199432958f; 
 /// x * (180/pi), multiplying by the float nearest 180/pi; overflow saturates.
 inline float degrees(float rad) noexcept { return detail::saturate(rad * 57.2957795130823209f); }
 
-inline float sin(float x) noexcept { return std::sin(detail::opaque(x)); }
-inline float cos(float x) noexcept { return std::cos(detail::opaque(x)); }
+namespace detail {
+
+/// x = k*pi/2 + r, in double: r in [-pi/4, pi/4] (up to rounding) and k mod 4. k is x*2/pi rounded
+/// to the nearest whole number by adding and removing 1.5*2^52 (its low bits then hold k), and
+/// pi/2 is split in three (33, 33 and 53 bits) so that k times each of the first two is exact for
+/// |k| < 2^20 (|x| < 1.6e6): the reduction is then correct to about 2^-80. Beyond, the products
+/// round, and the error grows as |x|*2^-53 (1e-9 at 1e7). Straight-line code, so the lane loops
+/// vectorise it.
+struct QuarterTurns {
+    double r;
+    uint32_t quadrant;
+};
+inline QuarterTurns quarter_turns(float x) noexcept {
+    constexpr double kRound = 0x1.8p52;
+    const double xd = x;
+    const double shifted = xd * 0x1.45f306dc9c883p-1 + kRound;  // 2/pi
+    const double k = shifted - kRound;
+    uint64_t bits;
+    std::memcpy(&bits, &shifted, sizeof bits);
+    const double r = ((xd - k * 0x1.921fb544p+0) - k * 0x1.0b4611a6p-34) - k * 0x1.3198a2e037073p-69;
+    return {r, static_cast<uint32_t>(bits) & 3u};
+}
+/// sin and cos on [-pi/4, pi/4] by their Taylor series through r^13 and r^12 (the next terms are
+/// below 1e-11 relative there), in double, so one rounding to float is all the error left.
+inline double sin_quarter(double r) noexcept {
+    const double z = r * r;
+    constexpr double c3 = -1.0 / 6, c5 = 1.0 / 120, c7 = -1.0 / 5040, c9 = 1.0 / 362880, c11 = -1.0 / 39916800,
+                     c13 = 1.0 / 6227020800;
+    return r + r * z * (c3 + z * (c5 + z * (c7 + z * (c9 + z * (c11 + z * c13)))));
+}
+inline double cos_quarter(double r) noexcept {
+    const double z = r * r;
+    constexpr double c2 = -1.0 / 2, c4 = 1.0 / 24, c6 = -1.0 / 720, c8 = 1.0 / 40320, c10 = -1.0 / 3628800,
+                     c12 = 1.0 / 479001600;
+    return 1.0 + z * (c2 + z * (c4 + z * (c6 + z * (c8 + z * (c10 + z * c12)))));
+}
+/// sin (cosine = false) or cos of x: the quarter-turn's function, by quadrant. NaN and infinities
+/// give NaN; the result is kept in [-1, 1] for the huge arguments whose reduction is inexact.
+inline float sin_or_cos(float x, bool cosine) noexcept {
+    const QuarterTurns q = quarter_turns(x);
+    const double s = sin_quarter(q.r), c = cos_quarter(q.r);
+    const uint32_t quadrant = (q.quadrant + (cosine ? 1u : 0u)) & 3u;  // cos(x) = sin(x + pi/2)
+    const double v = (quadrant & 1u) ? c : s;
+    const float f = static_cast<float>((quadrant & 2u) ? -v : v);
+    const float bounded = f < -1.0f ? -1.0f : (f > 1.0f ? 1.0f : f);
+    return x != x ? x : bounded;
+}
+
+}  // namespace detail
+
+/// Our own, not libm's: the same arithmetic in the scalar library, the folded constants and every
+/// SIMD target's lane loops (docs/architecture.md gives the accuracy). sin(-0) == -0.
+inline float sin(float x) noexcept {
+    const float r = detail::sin_or_cos(x, false);
+    return x == 0.0f ? x : r;
+}
+inline float cos(float x) noexcept { return detail::sin_or_cos(x, true); }
 /// Saturates (float arguments never land exactly on a pole, but the guard is kept).
 inline float tan(float x) noexcept { return detail::saturate(std::tan(detail::opaque(x))); }
 /// Rule: the argument is clamped to [-1, 1] first, so asin(1.0000001) == pi/2.

@@ -11,6 +11,7 @@
 #include "runtime/noise.h"
 #include "runtime/rsl_math.h"
 #include "runtime/simd_internal.h"
+#include "runtime/target_region.h"
 #include "runtime/vm.h"
 
 namespace mortar::vmi {
@@ -129,33 +130,21 @@ template <> inline void store_uniform<Mat4>(float* p, const Mat4& m) { std::memc
 // portable build in lanes_scalar, then SSE4, AVX2 and AVX-512 builds, each compiled for its set
 // only in its own region, so nothing they emit is shared with code the baseline machine runs.
 // `lanes<F>(in)` picks the build for the target in use when the program is prepared.
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define MORTAR_LANES_X86 1
-#endif
-#if defined(__clang__)
-#define MORTAR_TARGET_BEGIN(SET) _Pragma("clang attribute push(__attribute__((target(" #SET "))), apply_to = function)")
-#define MORTAR_TARGET_END _Pragma("clang attribute pop")
-#else
-#define MORTAR_TARGET_BEGIN(SET) _Pragma("GCC push_options") _Pragma(MORTAR_TARGET_STR(GCC target(SET)))
-#define MORTAR_TARGET_STR(X) #X
-#define MORTAR_TARGET_END _Pragma("GCC pop_options")
-#endif
-
 namespace lanes_scalar {
 #include "runtime/lane_loops.inc"
 }  // namespace lanes_scalar
 #ifdef MORTAR_LANES_X86
-MORTAR_TARGET_BEGIN("sse4.2")
+MORTAR_TARGET_BEGIN(MORTAR_SET_SSE4)
 namespace lanes_sse4 {
 #include "runtime/lane_loops.inc"
 }  // namespace lanes_sse4
 MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN("avx2")
+MORTAR_TARGET_BEGIN(MORTAR_SET_AVX2)
 namespace lanes_avx2 {
 #include "runtime/lane_loops.inc"
 }  // namespace lanes_avx2
 MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN("avx512f,avx512vl,avx512bw,avx512dq,prefer-vector-width=512")
+MORTAR_TARGET_BEGIN(MORTAR_SET_AVX512)
 namespace lanes_avx512 {
 #include "runtime/lane_loops.inc"
 }  // namespace lanes_avx512

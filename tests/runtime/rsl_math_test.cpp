@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -324,6 +325,42 @@ TEST(RslMath, TrigFunctionsMatchKnownValues) {
     EXPECT_NEAR(rsl::cos(kPi / 3), 0.5f, 1e-7f);
     EXPECT_NEAR(rsl::tan(kPi / 4), 1.0f, 1e-6f);
     EXPECT_NEAR(rsl::atan(1.0f), kPi / 4, 1e-7f);
+}
+
+// sin and cos are the library's own (reduced by pi/2 in double): within one ulp of long double
+// sinl/cosl everywhere up to |x| = 1e5 (the rounding to float is half an ulp; the rest is below
+// 1e-9), and the special values as libm gives them.
+TEST(RslMath, SinAndCosAreWithinOneUlpOfLongDoubleUpToTenToTheFive) {
+    std::mt19937 rng(7);
+    auto ulps = [](float got, long double want) {
+        const float w = std::fabs(static_cast<float>(want));
+        const float spacing = w < 1e-30f ? std::nextafter(0.0f, 1.0f) : std::nextafter(w, INFINITY) - w;
+        return static_cast<double>(std::fabs(static_cast<long double>(got) - want) / spacing);
+    };
+    double worst = 0;
+    for (double range : {1.0, 7.0, 1e3, 1e5}) {
+        std::uniform_real_distribution<double> pick(-range, range);
+        for (int i = 0; i < 200000; ++i) {
+            const float x = static_cast<float>(pick(rng));
+            worst = std::max({worst, ulps(rsl::sin(x), sinl(x)), ulps(rsl::cos(x), cosl(x))});
+        }
+    }
+    // Whole multiples of pi/2 as floats, where the reduction cancels most.
+    for (int k = -60000; k <= 60000; k += 7) {
+        const float x = static_cast<float>(k * 1.5707963267948966);
+        worst = std::max({worst, ulps(rsl::sin(x), sinl(x)), ulps(rsl::cos(x), cosl(x))});
+    }
+    EXPECT_LE(worst, 1.0);
+    EXPECT_TRUE(std::signbit(rsl::sin(-0.0f)));
+    EXPECT_EQ(rsl::sin(0.0f), 0.0f);
+    EXPECT_EQ(rsl::cos(-0.0f), 1.0f);
+    EXPECT_TRUE(std::isnan(rsl::sin(std::numeric_limits<float>::infinity())));
+    EXPECT_TRUE(std::isnan(rsl::cos(-std::numeric_limits<float>::infinity())));
+    EXPECT_TRUE(std::isnan(rsl::sin(std::numeric_limits<float>::quiet_NaN())));
+    for (float huge : {1e20f, -3e38f, std::numeric_limits<float>::max()}) {
+        EXPECT_LE(std::fabs(rsl::sin(huge)), 1.0f) << huge;
+        EXPECT_LE(std::fabs(rsl::cos(huge)), 1.0f) << huge;
+    }
 }
 
 TEST(RslMath, AsinAndAcosClampTheirArgument) {
