@@ -60,6 +60,22 @@ HWY_INLINE Axis axis(DF d, DI di, VF x) {
     return a;
 }
 
+#if HWY_TARGET != HWY_SCALAR
+// Four vectors whose 128-bit block j holds the 4-float gradient row of lane 4j + 0, 1, 2, 3 (one
+// vector each) into D vectors of one component, lanes in order.
+template <int D> HWY_INLINE void transpose_rows(DF d, VF a, VF b, VF c, VF e, VF* g) {
+    const hn::Repartition<double, DF> dd;
+    const auto lo_ab = hn::BitCast(dd, hn::InterleaveLower(d, a, b)), lo_ce = hn::BitCast(dd, hn::InterleaveLower(d, c, e));
+    g[0] = hn::BitCast(d, hn::InterleaveLower(dd, lo_ab, lo_ce));
+    if constexpr (D > 1) g[1] = hn::BitCast(d, hn::InterleaveUpper(dd, lo_ab, lo_ce));
+    if constexpr (D > 2) {
+        const auto hi_ab = hn::BitCast(dd, hn::InterleaveUpper(d, a, b)), hi_ce = hn::BitCast(dd, hn::InterleaveUpper(d, c, e));
+        g[2] = hn::BitCast(d, hn::InterleaveLower(dd, hi_ab, hi_ce));
+        if constexpr (D > 3) g[3] = hn::BitCast(d, hn::InterleaveUpper(dd, hi_ab, hi_ce));
+    }
+}
+#endif
+
 // The gradients of D components at table rows `ix[lane]` (float offsets of 4-float rows), one
 // vector per component. Each lane's row is one 128-bit load; the rows are then transposed block by
 // block (four lanes a block), which is cheaper than a gather per component on the machines measured.
@@ -82,16 +98,40 @@ template <int D> HWY_INLINE void fetch_gradients(DF d, const float* grad, const 
             return hn::Combine(d, hn::Combine(d8, row(12 + which), row(8 + which)), hn::Combine(d8, row(4 + which), row(which)));
         }
     };
-    const VF a = rows(0), b = rows(1), c = rows(2), e = rows(3);
-    const hn::Repartition<double, DF> dd;
-    const auto lo_ab = hn::BitCast(dd, hn::InterleaveLower(d, a, b)), lo_ce = hn::BitCast(dd, hn::InterleaveLower(d, c, e));
-    g[0] = hn::BitCast(d, hn::InterleaveLower(dd, lo_ab, lo_ce));
-    if constexpr (D > 1) g[1] = hn::BitCast(d, hn::InterleaveUpper(dd, lo_ab, lo_ce));
-    if constexpr (D > 2) {
-        const auto hi_ab = hn::BitCast(dd, hn::InterleaveUpper(d, a, b)), hi_ce = hn::BitCast(dd, hn::InterleaveUpper(d, c, e));
-        g[2] = hn::BitCast(d, hn::InterleaveLower(dd, hi_ab, hi_ce));
-        if constexpr (D > 3) g[3] = hn::BitCast(d, hn::InterleaveUpper(dd, hi_ab, hi_ce));
+    transpose_rows<D>(d, rows(0), rows(1), rows(2), rows(3), g);
+#endif
+}
+
+// The gradients of two corners that differ on axis 0 only: rows `ix[lane]` and the next row, 8
+// floats in a row. On AVX-512 and AVX2 each lane's pair is one 256-bit load, and the 128-bit
+// blocks are sorted into the two corners' row vectors with one shuffle each: half the loads of
+// fetching the corners one by one, which the other targets do.
+template <int D> HWY_INLINE void fetch_gradient_pair(DF d, const float* grad, const int32_t* ix, VF* g0, VF* g1) {
+#if HWY_TARGET == HWY_AVX3
+    auto pair = [&](int lane) { return _mm256_loadu_ps(grad + ix[lane]); };
+    VF first[4], second[4];
+    for (int w = 0; w < 4; ++w) {
+        // a = [lane w: row, next row | lane 4 + w: row, next row], b the same for lanes 8 + w, 12 + w.
+        const __m512 a = _mm512_insertf32x8(_mm512_castps256_ps512(pair(w)), pair(4 + w), 1);
+        const __m512 b = _mm512_insertf32x8(_mm512_castps256_ps512(pair(8 + w)), pair(12 + w), 1);
+        first[w] = VF{_mm512_shuffle_f32x4(a, b, _MM_SHUFFLE(2, 0, 2, 0))};
+        second[w] = VF{_mm512_shuffle_f32x4(a, b, _MM_SHUFFLE(3, 1, 3, 1))};
     }
+    transpose_rows<D>(d, first[0], first[1], first[2], first[3], g0);
+    transpose_rows<D>(d, second[0], second[1], second[2], second[3], g1);
+#elif HWY_TARGET == HWY_AVX2
+    VF first[4], second[4];
+    for (int w = 0; w < 4; ++w) {
+        // a = [lane w: row, next row], b the same for lane 4 + w.
+        const __m256 a = _mm256_loadu_ps(grad + ix[w]), b = _mm256_loadu_ps(grad + ix[4 + w]);
+        first[w] = VF{_mm256_permute2f128_ps(a, b, 0x20)};
+        second[w] = VF{_mm256_permute2f128_ps(a, b, 0x31)};
+    }
+    transpose_rows<D>(d, first[0], first[1], first[2], first[3], g0);
+    transpose_rows<D>(d, second[0], second[1], second[2], second[3], g1);
+#else
+    fetch_gradients<D>(d, grad, ix, g0);
+    fetch_gradients<D>(d, grad + 4, ix, g1);
 #endif
 }
 
@@ -110,8 +150,8 @@ template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::L
     // down to axis 1 (noise.cpp's corner_hashes), one gather per table read; axis 0's lookup is
     // fused with the gradient's. The far index is lo + 1, not wrapped: both tables are doubled
     // (512 entries), so entry 256 + j is entry j, which is what the wrapped index would read.
-    // Every corner's row offset is stored before any row is fetched: fetching right after the
-    // store stalls on store forwarding.
+    // The row offsets are stored before any row is fetched: fetching right after the store
+    // stalls on store forwarding.
     constexpr int kHigh = 1 << (D - 1);
     VI h[kHigh];
     h[0] = hn::Zero(di);
@@ -126,24 +166,25 @@ template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::L
         count *= 2;
     }
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(float);
-    HWY_ALIGN int32_t rows[1 << D][kMax];
-    const VI i0 = ax[0].lo, i1 = hn::Add(ax[0].lo, hn::Set(di, 1));
-    for (int high = 0; high < kHigh; ++high) {
-        hn::Store(hn::ShiftLeft<2>(hn::Add(i0, h[high])), di, rows[2 * high]);
-        hn::Store(hn::ShiftLeft<2>(hn::Add(i1, h[high])), di, rows[2 * high + 1]);
-    }
+    // Corners 2j and 2j + 1 differ on axis 0 only, so their rows are neighbours in the table
+    // (i0 + h and i0 + 1 + h): one stored offset serves both.
+    HWY_ALIGN int32_t rows[kHigh][kMax];
+    for (int high = 0; high < kHigh; ++high) hn::Store(hn::ShiftLeft<2>(hn::Add(ax[0].lo, h[high])), di, rows[high]);
     const float* grad = t.grad_of_perm[D - 1];
     VF sum = hn::Zero(d);
-    for (int c = 0; c < (1 << D); ++c) {
-        VF g[D];
-        fetch_gradients<D>(d, grad, rows[c], g);
-        VF weight = hn::Set(d, 1.0f), dot = hn::Zero(d);
-        for (int k = 0; k < D; ++k) {
-            const int b = (c >> k) & 1;
-            weight = hn::Mul(weight, w[k][b]);
-            dot = hn::Add(dot, hn::Mul(g[k], off[k][b]));
+    for (int high = 0; high < kHigh; ++high) {
+        VF g[2][D];
+        fetch_gradient_pair<D>(d, grad, rows[high], g[0], g[1]);
+        for (int bit0 = 0; bit0 < 2; ++bit0) {
+            const int c = 2 * high + bit0;  // corner c has bit k set when it is the far end on axis k
+            VF weight = hn::Set(d, 1.0f), dot = hn::Zero(d);
+            for (int k = 0; k < D; ++k) {
+                const int b = (c >> k) & 1;
+                weight = hn::Mul(weight, w[k][b]);
+                dot = hn::Add(dot, hn::Mul(g[bit0][k], off[k][b]));
+            }
+            sum = hn::Add(sum, hn::Mul(weight, dot));
         }
-        sum = hn::Add(sum, hn::Mul(weight, dot));
     }
     return sum;
 }

@@ -282,7 +282,6 @@ Frame* top(Exec& x, FrameKind kind) {
     return &x.frames.back();
 }
 
-bool cond_at(const PInstr& in, int i) { return (in.varying[0] ? in.p[0][i] : in.p[0][0]) != 0.0f; }
 
 void k_jmp(Exec& x, const PInstr& in) { x.pc = in.raw[0]; }
 void k_brf(Exec& x, const PInstr& in) {
@@ -291,10 +290,20 @@ void k_brf(Exec& x, const PInstr& in) {
 void k_ifv(Exec& x, const PInstr& in) {
     if (!push_frame(x, FrameKind::If)) return;
     Frame& f = x.frames.back();
-    for (int i = 0; i < x.n; ++i) {
-        uint8_t on = x.mask[i] && cond_at(in, i);
-        f.extra[static_cast<size_t>(i)] = on;
-        x.mask[i] = on;
+    const float* c = in.p[0];
+    if (in.varying[0]) {
+        for (int i = 0; i < x.n; ++i) {
+            const uint8_t on = x.mask[i] & static_cast<uint8_t>(c[i] != 0.0f);
+            f.extra[static_cast<size_t>(i)] = on;
+            x.mask[i] = on;
+        }
+    } else {
+        const uint8_t taken = c[0] != 0.0f;
+        for (int i = 0; i < x.n; ++i) {
+            const uint8_t on = x.mask[i] & taken;
+            f.extra[static_cast<size_t>(i)] = on;
+            x.mask[i] = on;
+        }
     }
     x.recount();
     if (x.count == 0) x.pc = in.raw[1];
@@ -316,7 +325,11 @@ void k_pop_restore(Exec& x, FrameKind kind) {
 void k_endifv(Exec& x, const PInstr&) { k_pop_restore(x, FrameKind::If); }
 void k_loopv(Exec& x, const PInstr&) { push_frame(x, FrameKind::Loop); }
 void k_looptest(Exec& x, const PInstr& in) {
-    for (int i = 0; i < x.n; ++i) x.mask[i] = x.mask[i] && cond_at(in, i);
+    const float* c = in.p[0];
+    if (in.varying[0])
+        for (int i = 0; i < x.n; ++i) x.mask[i] = x.mask[i] & static_cast<uint8_t>(c[i] != 0.0f);
+    else
+        for (int i = 0; i < x.n; ++i) x.mask[i] = x.mask[i] & static_cast<uint8_t>(c[0] != 0.0f);
     x.recount();
     if (x.count == 0) x.pc = in.raw[1];
 }
@@ -429,7 +442,23 @@ MORTAR_PREPARE(F2T) { (void)k; return lanes<&f2t>(in); }
 MORTAR_PREPARE(F2M) { (void)k; return lanes<&f2m>(in); }
 MORTAR_PREPARE(MAKET) { (void)k; return lanes<&make_t>(in); }
 MORTAR_PREPARE(MAKEM) { (void)in; (void)k; return &k_makem; }
-MORTAR_PREPARE(COMP) { (void)k; return lanes<&comp_t>(in); }
+// A component chosen by a uniform index (xcomp, ycomp, zcomp, comp(v, 1)): one block of the
+// triple, copied; a per-lane index needs the lane loop's select.
+void k_comp_uniform_index(Exec& x, const PInstr& in) {
+    const int c = rsl::clamp_index(in.p[2][0], 2);
+    float* d = in.p[0];
+    const float* s = in.p[1] + c * N;
+    if (x.full) {
+        std::copy(s, s + x.n, d);
+    } else {
+        for (int i = 0; i < x.n; ++i) d[i] = x.mask[i] ? s[i] : d[i];
+    }
+}
+MORTAR_PREPARE(COMP) {
+    (void)k;
+    if (in.varying[0] && in.varying[1] && !in.varying[2]) return &k_comp_uniform_index;
+    return lanes<&comp_t>(in);
+}
 MORTAR_PREPARE(SETCOMP) { (void)k; return lanes<&setcomp_t>(in); }
 MORTAR_PREPARE(MCOMP) { (void)k; return lanes<&mcomp>(in); }
 MORTAR_PREPARE(MSETCOMP) { (void)k; return lanes<&msetcomp>(in); }
