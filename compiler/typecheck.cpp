@@ -577,8 +577,10 @@ void Checker::check_stmt(Stmt& s) {
     }
     case StmtKind::Illuminance: {
         check_light_args(s);
-        if (m_kind != ShaderKind::Surface && m_kind != ShaderKind::None)
-            m_diags.error(s.loc, fmt::format("'illuminance' is only allowed in surface shaders, not in a {} shader", shader_kind_name(m_kind)));
+        // RI 3.2 section 15.3: volume (atmosphere) shaders gather light along the ray as surfaces do.
+        if (m_kind != ShaderKind::Surface && m_kind != ShaderKind::Volume && m_kind != ShaderKind::None)
+            m_diags.error(s.loc, fmt::format("'illuminance' is only allowed in surface and volume shaders, not in a {} shader",
+                                             shader_kind_name(m_kind)));
         if (m_in_illuminance) m_diags.error(s.loc, "'illuminance' statements cannot be nested");
         bool saved = m_in_illuminance;
         m_in_illuminance = true;

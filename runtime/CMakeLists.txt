@@ -10,6 +10,7 @@ add_library(mortar_runtime STATIC
   vm.cpp
   kernels.cpp
   grid.cpp
+  camera_spaces.cpp
   simd.cpp
   simd_noise.cpp)
 target_include_directories(mortar_runtime PUBLIC ${PROJECT_SOURCE_DIR})
@@ -20,7 +21,7 @@ target_include_directories(mortar_runtime PRIVATE $<TARGET_PROPERTY:hwy::hwy,INT
 target_link_libraries(mortar_runtime PUBLIC mortar_bytecode glm::glm fmt::fmt)
 
 # The renderer (no image files: those are image_io's).
-add_library(mortar_render STATIC render/render.cpp)
+add_library(mortar_render STATIC render/render.cpp render/stages.cpp)
 target_link_libraries(mortar_render PUBLIC mortar_runtime)
 find_package(Threads REQUIRED)
 target_link_libraries(mortar_render PUBLIC Threads::Threads)

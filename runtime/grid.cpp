@@ -1,6 +1,8 @@
 // The grid runner.
 #include "runtime/grid.h"
 
+#include "runtime/camera_spaces.h"
+
 #include <algorithm>
 #include <array>
 
@@ -68,13 +70,24 @@ struct Capture {
     bool varying = false;
 };
 
-// A bare grid's services with the chosen noise.
+// A bare grid's services with the chosen noise, and the grid's screen, NDC and raster spaces.
 struct NoiseServices : ShadingServices {
     noise::Variant variant = noise::Variant::Gradient;
+    int width = 1, height = 1;
     noise::Variant noise_variant() const override { return variant; }
+    bool space_to_current(std::string_view from, float out[16]) override {
+        return grid_space_to_current(from, width, height, out);
+    }
 };
 
 }  // namespace
+
+bool grid_space_to_current(std::string_view from, int width, int height, float out[16]) {
+    rsl::Mat4 m;
+    if (!CameraSpaces::grid(width, height).camera_from(from, m)) return ShadingServices().space_to_current(from, out);
+    rsl::matrix_to_rsl(m, out);
+    return true;
+}
 
 bool run_grid(const bc::Program& program, const GridOptions& opt, GridResult& result, std::string& error,
               ShadingServices* services) {
@@ -85,6 +98,8 @@ bool run_grid(const bc::Program& program, const GridOptions& opt, GridResult& re
     }
     NoiseServices bare;
     bare.variant = opt.noise;
+    bare.width = opt.width;
+    bare.height = opt.height;
     auto vm = Vm::create(program, error, services ? services : &bare);
     if (!vm) return false;
     vm->set_instruction_budget(opt.instruction_budget);

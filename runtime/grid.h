@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -34,6 +35,12 @@ struct GridResult {
 /// s = u, t = v, P = (u, v, 0), dPdu = (1,0,0), dPdv = (0,1,0), N = Ng = (0,0,-1), E = (0,0,-1),
 /// I = P - E, du = 1/(W-1), dv = 1/(H-1), Cs = Os = (1,1,1), Ps = P, everything else 0
 /// (ncomps 3, alpha 1).
+/// The spaces of a bare W x H grid (slrun's, and run_grid's without services), which has no
+/// camera: "screen", "NDC" and "raster" as CameraSpaces::grid defines them (NDC is P itself),
+/// every other name the identity, since "current", "camera", "world", "object" and "shader"
+/// coincide there.
+bool grid_space_to_current(std::string_view from, int width, int height, float out[16]);
+
 bool run_grid(const bc::Program& program, const GridOptions& options, GridResult& result, std::string& error,
               ShadingServices* services = nullptr);
 

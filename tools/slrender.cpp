@@ -25,18 +25,22 @@ namespace {
 using namespace mortar;
 
 // SHADER[:name=value,...]: a component list continues the previous setting (from=0,1,-4).
-// `kind` is the kind of shader the option takes (a light, a displacement).
+// `kind` is the kind of shader the option takes (a light, a displacement, an atmosphere, an imager).
 bool parse_shader_spec(const std::string& spec, bc::ShaderKind kind, const std::vector<std::string>& includes,
                        render::ShaderInstance& out, std::string& error) {
     auto colon = spec.find(':');
     std::string name = spec.substr(0, colon);
-    const char* what = kind == bc::ShaderKind::Light ? "light" : "displacement shader";
+    const char* what = kind == bc::ShaderKind::Light ? "light"
+                     : kind == bc::ShaderKind::Volume ? "volume shader"
+                     : kind == bc::ShaderKind::Imager ? "imager shader"
+                                                       : "displacement shader";
     if (!tools::load_named_shader(name, includes, out.program, error)) {
         if (error.empty()) error = fmt::format("{} '{}' does not compile", what, name);
         return false;
     }
     if (out.program.kind != kind) {
-        error = fmt::format("'{}' is a {} shader, not a {}", name, bc::shader_kind_name(out.program.kind), what);
+        error = fmt::format("'{}' is a {} shader, not {} {}", name, bc::shader_kind_name(out.program.kind),
+                            kind == bc::ShaderKind::Imager ? "an" : "a", what);
         return false;
     }
     if (colon == std::string::npos) return true;
@@ -71,7 +75,7 @@ int main(int argc, char** argv) {
                  "distantlight from the upper left behind the camera (from -1,1.5,-2 to the origin).\n"
                  "Exit status: 0 success, 1 a shader, render or output error, 2 a usage error."};
     app.set_version_flag("--version", std::string("slrender (Mortar) ") + tools::kVersion);
-    std::string shader, output, object = "sphere", filter = "box", noise_name = "gradient", displacement, environment;
+    std::string shader, output, object = "sphere", filter = "box", noise_name = "gradient", displacement, environment, atmosphere, imager;
     std::vector<int> res{512, 512};
     int spp = 1, threads = 1;
     uint32_t seed = 1;
@@ -99,6 +103,15 @@ int main(int argc, char** argv) {
     app.add_option("--displacement", displacement,
                    "run a displacement shader before the surface: SHADER[:name=value,...]; rays hit the undisplaced "
                    "object, so it bumps the shading without moving the silhouette")
+        ->type_name("SPEC");
+    app.add_option("--atmosphere", atmosphere,
+                   "a volume shader run after the surface on every hit, changing Ci and Oi along the eye ray "
+                   "(RenderMan's Atmosphere: fog, depthcue): SHADER[:name=value,...]")
+        ->type_name("SPEC");
+    app.add_option("--imager", imager,
+                   "an imager shader run on every pixel after filtering, with Ci and alpha writable (RenderMan's "
+                   "Imager: background, exposure): SHADER[:name=value,...]; pixels the object misses start black "
+                   "with alpha 0, so --background is not drawn")
         ->type_name("SPEC");
     app.add_option("--environment", environment,
                    "an environment map (lat-long, a cube cross, or six faces NAME_%s.EXT) drawn behind the object; "
@@ -168,6 +181,8 @@ int main(int argc, char** argv) {
         for (size_t i = 0; i < camera.size(); ++i) so.camera.position[i] = camera[i];
         for (size_t i = 0; i < look_at.size(); ++i) so.camera.look_at[i] = look_at[i];
         if (!background.empty()) so.background = std::array<float, 3>{background[0], background[1], background[2]};
+        for (const char* flag : {"--atmosphere", "--imager"})
+            if (app.count(flag)) std::fprintf(stderr, "warning: --serve ignores %s (the preview has no atmosphere or imager stage)\n", flag);
         for (const char* flag : {"--output", "--object", "--res", "--spp", "--param", "--aov", "--crop", "--filter",
                                  "--seed", "--noise", "--stats", "--check-nan", "--progress"})
             if (app.count(flag))
@@ -234,6 +249,19 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "error: --displacement %s: %s\n", displacement.c_str(), error.c_str());
             return 2;
         }
+        render::ShaderInstance volume, imaging;
+        if (!atmosphere.empty() && !parse_shader_spec(atmosphere, bc::ShaderKind::Volume, includes, volume, error)) {
+            std::fprintf(stderr, "error: --atmosphere %s: %s\n", atmosphere.c_str(), error.c_str());
+            return 2;
+        }
+        if (!imager.empty() && !parse_shader_spec(imager, bc::ShaderKind::Imager, includes, imaging, error)) {
+            std::fprintf(stderr, "error: --imager %s: %s\n", imager.c_str(), error.c_str());
+            return 2;
+        }
+        if (!imager.empty() && !environment.empty()) {
+            std::fprintf(stderr, "error: --imager replaces the background; it cannot be combined with --environment\n");
+            return 2;
+        }
         std::error_code ec;
         if (!environment.empty() && !std::filesystem::is_regular_file(environment, ec) && environment.find("%s") == std::string::npos) {
             std::fprintf(stderr, "error: --environment %s: no such file\n", environment.c_str());
@@ -262,6 +290,8 @@ int main(int argc, char** argv) {
         opt.textures = textures.get();
         opt.environment = environment;
         if (!displacement.empty()) opt.displacement = &displacer;
+        if (!atmosphere.empty()) opt.atmosphere = &volume;
+        if (!imager.empty()) opt.imager = &imaging;
         opt.aovs = aovs;
         if (!aovs.empty() && std::filesystem::path(output).extension() != ".exr") {
             std::fprintf(stderr, "error: --aov needs an OpenEXR output (.exr), not %s\n", output.c_str());

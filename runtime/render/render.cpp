@@ -17,7 +17,9 @@
 
 #include <fmt/format.h>
 
+#include "runtime/camera_spaces.h"
 #include "runtime/hash.h"
+#include "runtime/render/stages.h"
 #include "runtime/rsl_math.h"
 #include "runtime/vm.h"
 
@@ -237,7 +239,7 @@ public:
         } else if (from == "shader") {
             // A surface's shader space is its object's; a light's is the world.
             m = m_light_side ? m_view.camera_from_world : m_view.camera_from_object;
-        } else {
+        } else if (!m_spaces || !m_spaces->camera_from(from, m)) {  // screen, NDC, raster
             return false;
         }
         rsl::matrix_to_rsl(m, out);
@@ -266,6 +268,7 @@ public:
     const TextureSource* m_textures = nullptr;
     float m_format[3] = {0, 0, 1};
     std::string m_object_name;
+    const CameraSpaces* m_spaces = nullptr;
 
 private:
     const View& m_view;
@@ -285,6 +288,7 @@ struct Worker {
     std::unique_ptr<Vm> displacement;
     std::vector<std::unique_ptr<Vm>> lights;
     std::vector<std::vector<float>> light_L;  // toward the light, per light
+    std::unique_ptr<Atmosphere> atmosphere;
     Services surface_services;
     Services light_services;
     Worker(const View& v, bool sphere) : surface_services(v, false, sphere), light_services(v, true, sphere) {}
@@ -364,7 +368,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     // Refuse, before allocating, an image that cannot fit: the colour and every AOV channel (at
     // most 3 each) in floats, against RenderOptions::max_image_bytes or half the machine's memory.
     {
-        const double bytes = static_cast<double>(out.width) * out.height * (3.0 + 3.0 * static_cast<double>(o.aovs.size())) * sizeof(float);
+        const double bytes = static_cast<double>(out.width) * out.height * (4.0 + 3.0 * static_cast<double>(o.aovs.size())) * sizeof(float);
         double limit = static_cast<double>(o.max_image_bytes);
         if (limit <= 0) {
             const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
@@ -377,6 +381,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
         }
     }
     out.rgb.assign(static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * 3, 0.0f);
+    out.alpha.assign(static_cast<size_t>(out.width) * static_cast<size_t>(out.height), 0.0f);
     // AOVs: output varying parameters, read from their registers after each grid.
     struct Aov {
         uint32_t reg;
@@ -412,7 +417,8 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     out.aov.assign(static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * naov, 0.0f);
     const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
     const float scale = view.tan_half;
-    const Vec3 bg(o.background[0], o.background[1], o.background[2]);
+    // With an imager, nothing is drawn behind the object: the imager sees Ci = 0, alpha = 0 there.
+    const Vec3 bg = o.imager ? Vec3(0.0f) : Vec3(o.background[0], o.background[1], o.background[2]);
     if (!o.environment.empty() && !o.textures) {
         error = fmt::format("the environment map '{}' needs a texture reader (RenderOptions::textures)", o.environment);
         return false;
@@ -423,6 +429,17 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                             bc::shader_kind_name(o.displacement->program.kind));
         return false;
     }
+    if (!check_stage_kind(o.atmosphere, bc::ShaderKind::Volume, "a volume shader (an atmosphere)", error) ||
+        !check_stage_kind(o.imager, bc::ShaderKind::Imager, "an imager shader", error))
+        return false;
+    if (o.imager && !o.environment.empty()) {
+        error = "an imager replaces the background, so it cannot be combined with an environment map drawn behind the object";
+        return false;
+    }
+    // screen, NDC and raster: the full frame's, also for a crop.
+    float near_plane = 0, far_plane = 0;
+    ShadingServices().clipping(near_plane, far_plane);
+    const CameraSpaces spaces = CameraSpaces::perspective(o.width, o.height, o.camera.fov, near_plane, far_plane);
     // How a ray's direction changes to the next pixel's, for the sky's filter footprint.
     const Vec3 ray_dx = view.right * (2 * scale * (aspect >= 1 ? aspect : 1) / static_cast<float>(o.width));
     const Vec3 ray_dy = view.up * (-2 * scale / (aspect >= 1 ? 1 : aspect) / static_cast<float>(o.height));
@@ -448,6 +465,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
             s->m_format[0] = static_cast<float>(o.width);
             s->m_format[1] = static_cast<float>(o.height);
             s->m_object_name = o.object == Object::Sphere ? "sphere" : "plane";
+            s->m_spaces = &spaces;
         }
         if (surface) {
             w.surface = Vm::create(surface->program, err, &w.surface_services);
@@ -470,6 +488,18 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
             w.displacement->set_instruction_budget(o.instruction_budget);
             w.displacement->set_check_nonfinite(o.check_nonfinite);
             w.surface_services.m_displacement = w.light_services.m_displacement = w.displacement.get();
+        }
+        if (o.atmosphere) {
+            w.atmosphere = Atmosphere::create(*o.atmosphere, w.surface_services, [&](Vm& vm, std::string& e) {
+                return apply_params(vm, *o.atmosphere, view.camera_from_world, e);
+            }, err);
+            if (!w.atmosphere) {
+                std::lock_guard<std::mutex> lock(error_mutex);
+                if (first_error.empty()) first_error = err;
+                return;
+            }
+            w.atmosphere->vm().set_instruction_budget(o.instruction_budget);
+            w.atmosphere->vm().set_check_nonfinite(o.check_nonfinite);
         }
         // A native surface reads its globals from these buffers instead of VM registers.
         std::vector<float> nbuf(24 * N, 0.0f);
@@ -512,6 +542,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
             int tw = std::min(o.width, cx0 + core + apron) - x0, th = std::min(o.height, cy0 + core + apron) - y0;
             std::vector<Vec3> sum(static_cast<size_t>(cw * ch), Vec3(0.0f));
             std::vector<float> weight(static_cast<size_t>(cw * ch), 0.0f);
+            std::vector<float> alpha_sum(static_cast<size_t>(cw * ch), 0.0f);
             std::vector<float> aov_sum(static_cast<size_t>(cw * ch) * naov, 0.0f);
             std::vector<float> lane_aov(naov);
             std::vector<float> film_x(N), film_y(N);  // each lane's sample position, in pixels
@@ -696,6 +727,16 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                         if (first_error.empty()) first_error = w.surface_services.m_light_error;
                         return;
                     }
+                    if (w.atmosphere) {
+                        // The atmosphere along the eye ray, after the surface (P, I, E as the surface's).
+                        bind([&](std::string_view name) { return w.atmosphere->vm().global(name); });
+                        if (!w.atmosphere->run(tw, th, mask, slot("Ci"), slot("Oi"), static_cast<uint32_t>(tile * o.spp + sample), err) ||
+                            !(err = w.surface_services.m_light_error).empty()) {
+                            std::lock_guard<std::mutex> lock(error_mutex);
+                            if (first_error.empty()) first_error = err;
+                            return;
+                        }
+                    }
                     ++grids;
                     // What each shader of this worker left from the grid: printf output (passed on
                     // up to the limit), warnings (each once), and with check_nonfinite the first
@@ -726,10 +767,15 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                     };
                     if (w.displacement) report(*w.displacement);
                     if (w.surface) report(*w.surface);
+                    if (w.atmosphere) report(w.atmosphere->vm());
                     for (const auto& lv : w.lights) report(*lv);
                 }
                 const float* ci = any ? slot("Ci") : nullptr;
                 const float* oi = any ? slot("Oi") : nullptr;
+                if (any && w.atmosphere) {
+                    ci = w.atmosphere->ci(ci);
+                    oi = w.atmosphere->oi(oi);
+                }
                 if (!o.environment.empty()) {
                     // The sky behind each lane that shows it: a miss, or a hit the surface left
                     // partly transparent (an opaque hit needs no lookup).
@@ -752,13 +798,16 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                 for (int l = 0; l < lanes; ++l) {
                     const Vec3& back = behind[static_cast<size_t>(l)];
                     Vec3 c = back;
+                    float alpha = 0.0f;
                     if (mask[l]) {
                         Vec3 col = ci ? Vec3(ci[l], ci[l + N], ci[l + 2 * N]) : Vec3(0.0f);
                         Vec3 op = oi ? Vec3(oi[l], oi[l + N], oi[l + 2 * N]) : Vec3(1.0f);
                         c = col + (Vec3(1.0f) - op) * back;
+                        alpha = (op.x + op.y + op.z) / 3.0f;
                         ++samples;
-                        if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) {
+                        if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(alpha)) {
                             c = Vec3(0.0f);  // counted and reported, never carried into the image
+                            alpha = 0.0f;
                             ++nonfinite;
                         }
                     }
@@ -771,6 +820,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                     if (!gaussian) {
                         size_t q = static_cast<size_t>((py - cy0) * cw + (px - cx0));
                         sum[q] += c;
+                        alpha_sum[q] += alpha;
                         for (size_t a = 0; a < naov; ++a) aov_sum[q * naov + a] += lane_aov[a];
                         continue;
                     }
@@ -783,6 +833,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                             float wgt = std::exp(-kAlpha * d2) - tail;
                             size_t q = static_cast<size_t>((qy - cy0) * cw + (qx - cx0));
                             sum[q] += c * wgt;
+                            alpha_sum[q] += alpha * wgt;
                             weight[q] += wgt;
                             for (size_t a = 0; a < naov; ++a) aov_sum[q * naov + a] += lane_aov[a] * wgt;
                         }
@@ -800,6 +851,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                     out.rgb[at + 1] = c.y;
                     out.rgb[at + 2] = c.z;
                     size_t pixel = at / 3;
+                    out.alpha[pixel] = gaussian ? (weight[q] > 0 ? alpha_sum[q] / weight[q] : 0.0f) : alpha_sum[q] * inv;
                     for (size_t a = 0; a < naov; ++a) {
                         float v = aov_sum[q * naov + a];
                         out.aov[pixel * naov + a] = gaussian ? (weight[q] > 0 ? v / weight[q] : 0.0f) : v * inv;
@@ -815,6 +867,29 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     for (int t = 1; t < o.threads; ++t) pool.emplace_back(work);
     work();
     for (auto& t : pool) t.join();
+    if (o.imager && first_error.empty()) {
+        ImagerContext imager;
+        imager.services = [&]() -> std::unique_ptr<ShadingServices> {
+            auto s = std::make_unique<Services>(view, true, false);
+            s->m_noise = o.noise;
+            s->m_textures = &maps;
+            s->m_format[0] = static_cast<float>(o.width);
+            s->m_format[1] = static_cast<float>(o.height);
+            s->m_spaces = &spaces;
+            return s;
+        };
+        imager.setup = [&](Vm& vm, std::string& e) { return apply_params(vm, *o.imager, view.camera_from_world, e); };
+        // The imager adds its warnings, NaNs and dropped printf output to these.
+        stats.warnings = warnings;
+        stats.first_nonfinite = first_nonfinite;
+        stats.nonfinite_samples = 0;
+        stats.print_dropped = 0;
+        run_imager(*o.imager, imager, o, out, stats, first_error);
+        warnings = stats.warnings;
+        first_nonfinite = stats.first_nonfinite;
+        nonfinite += stats.nonfinite_samples;
+        print_dropped += stats.print_dropped;
+    }
     stats.shade_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     stats.samples = samples;
     stats.instructions = instructions;

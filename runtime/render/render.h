@@ -60,6 +60,14 @@ struct RenderOptions {
     /// the surface and the lights see. Rays still hit the undisplaced object, so on this renderer
     /// displacement acts as bump mapping (the silhouette does not move).
     const ShaderInstance* displacement = nullptr;
+    /// RenderMan's Atmosphere: a volume shader run after the surface on every hit, changing Ci and
+    /// Oi along the eye ray (fog, depthcue); it may gather the lights with `illuminance`.
+    const ShaderInstance* atmosphere = nullptr;
+    /// RenderMan's Imager: an imager shader run on every pixel after filtering, with Ci and alpha
+    /// writable (runtime/render/stages.h). With one, what lies behind the object is black and
+    /// transparent (Ci = 0, alpha = 0 where nothing was hit): the background is the imager's job,
+    /// so `background` is not drawn and `environment` may not be set.
+    const ShaderInstance* imager = nullptr;
     /// The most memory the image may take (colour and AOVs, in bytes); 0: half the machine's.
     uint64_t max_image_bytes = 0;
     /// Where the shaders' printf output goes, grid by grid (null: standard output). At most
@@ -107,6 +115,9 @@ struct Image {
     int x = 0, y = 0;                   // its origin in the full frame
     int full_width = 0, full_height = 0;
     std::vector<float> rgb;
+    /// Coverage times opacity (the mean of Oi's components), filtered like the colour, one per
+    /// pixel; after an imager, what it left in alpha. Image files carry the colour only.
+    std::vector<float> alpha;
     /// Extra channels (RenderOptions::aovs): names ("coverage", or "N.x" "N.y" "N.z" for triples)
     /// and their values, aov_names.size() per pixel.
     std::vector<std::string> aov_names;

@@ -368,7 +368,7 @@ public:
                 std::copy(m.begin(), m.end(), out);
                 return true;
             }
-        return ShadingServices::space_to_current(from, out);
+        return mortar::grid_space_to_current(from, m_case.width, m_case.height, out);
     }
 
     const std::vector<mortar::LightValues>& lights() override {
