@@ -39,7 +39,8 @@ bool parse_shader_spec(const std::string& spec, bc::ShaderKind kind, const std::
         return false;
     }
     if (out.program.kind != kind) {
-        error = fmt::format("'{}' is a {} shader, not {} {}", name, bc::shader_kind_name(out.program.kind),
+        const char* kind_name = bc::shader_kind_name(out.program.kind);
+        error = fmt::format("'{}' is {} {} shader, not {} {}", name, kind_name[0] == 'i' ? "an" : "a", kind_name,
                             kind == bc::ShaderKind::Imager ? "an" : "a", what);
         return false;
     }

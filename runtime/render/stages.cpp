@@ -49,8 +49,9 @@ void copy_triple(float* to, const float* from, float fill) {
 
 bool check_stage_kind(const ShaderInstance* s, bc::ShaderKind kind, const char* what, std::string& error) {
     if (!s || s->program.kind == kind) return true;
-    error = fmt::format("'{}' is a {} shader, not {}", s->program.str(s->program.name), bc::shader_kind_name(s->program.kind),
-                        what);
+    const char* kind_name = bc::shader_kind_name(s->program.kind);
+    error = fmt::format("'{}' is {} {} shader, not {}", s->program.str(s->program.name), kind_name[0] == 'i' ? "an" : "a",
+                        kind_name, what);
     return false;
 }
 
