@@ -32,7 +32,7 @@ struct Reference {
 };
 
 // RI 3.2 chapter 15, in its order. Every one is callable from a surface shader; incident and
-// opposite belong to volume shaders, which this renderer does not run.
+// opposite read interior and exterior volumes, which this renderer does not run.
 const Reference kRsl[] = {
     {"radians", "15.1", ""}, {"degrees", "15.1", ""}, {"sin", "15.1", ""}, {"asin", "15.1", "argument clamped to [-1, 1]"},
     {"cos", "15.1", ""}, {"acos", "15.1", "argument clamped to [-1, 1]"}, {"tan", "15.1", ""}, {"atan", "15.1", ""},
@@ -63,9 +63,9 @@ const Reference kRsl[] = {
     {"environment", "15.7", "lat-long maps through OpenImageIO; cube maps (six files or a cross) sampled by Mortar (docs/textures.md)"},
     {"shadow", "15.7", "shadow maps are outside this renderer (one object, no shadows)"},
     {"textureinfo", "15.7", "\"resolution\", \"type\", \"channels\", \"viewingmatrix\", \"projectionmatrix\""},
-    {"atmosphere", "15.8", "no atmosphere shader is bound: 0"}, {"displacement", "15.8", "the output parameters of the displacement shader that ran on the grid (slrender --displacement); 0 with none"},
+    {"atmosphere", "15.8", "the atmosphere runs after the surface, so the surface reads nothing from it: 0"}, {"displacement", "15.8", "the output parameters of the displacement shader that ran on the grid (slrender --displacement); 0 with none"},
     {"lightsource", "15.8", ""}, {"surface", "15.8", ""},
-    {"incident", "15.8", "volume shaders only; none is bound: 0"}, {"opposite", "15.8", "volume shaders only; none is bound: 0"},
+    {"incident", "15.8", "interior and exterior volumes are not run (only the atmosphere): 0"}, {"opposite", "15.8", "interior and exterior volumes are not run (only the atmosphere): 0"},
     {"attribute", "15.8", "knows \"identifier:name\""}, {"option", "15.8", "knows \"Format\""},
     {"rendererinfo", "15.8", "knows \"renderer\", \"version\", \"versionstring\""},
 };
