@@ -200,6 +200,10 @@ TEST(Slrender, BadInputGetsAMessageAndLeavesNoFile) {
         {sl + " --param tint=red -o " + dir.file("x.png"), 2, "parameter 'tint' is a color: 'red' is not a number"},
         {sl + " --light matte -o " + dir.file("x.png"), 2, "'matte' is a surface shader, not a light"},
         {"spotlight -o " + dir.file("x.png"), 1, "slrender renders surface shaders; this is a light shader"},
+        {sl + " --atmosphere plastic -o " + dir.file("x.png"), 2, "--atmosphere plastic: 'plastic' is a surface shader, not a volume shader"},
+        {sl + " --imager fog -o " + dir.file("x.png"), 2, "--imager fog: 'fog' is a volume shader, not an imager shader"},
+        {sl + " --atmosphere fog:distance=red -o " + dir.file("x.png"), 2, "parameter 'distance' is a float: 'red' is not a number"},
+        {sl + " --imager background --environment sky.exr -o " + dir.file("x.png"), 2, "cannot be combined with --environment"},
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(c.args);
@@ -219,6 +223,19 @@ TEST(Slrender, ParametersAndLightsFromTheCommandLine) {
               0)
         << err;
     EXPECT_TRUE(std::filesystem::exists(exr));
+}
+
+TEST(Slrender, AtmosphereAndImagerFromTheCommandLine) {
+    // The shipped fog and background, with parameters, write an image.
+    TempDir dir;
+    std::string png = dir.file("staged.png"), out, err;
+    ASSERT_EQ(run(slrender("plastic --res 16 16 --atmosphere fog:distance=2,background=1,1,1 --imager "
+                           "background:background=0,0,1 -o " + png),
+                  &out, &err),
+              0)
+        << err;
+    EXPECT_TRUE(std::filesystem::exists(png));
+    EXPECT_EQ(err, "");
 }
 
 namespace {
