@@ -356,6 +356,8 @@ int main(int argc, char** argv) {
                         secs(t0, t1), secs(t1, t2), secs(t2, t3), samples, samples / st.shade_seconds / 1e6,
                         samples > 0 ? static_cast<double>(st.instructions) / samples : 0.0,
                         st.grids ? static_cast<double>(st.instructions) / static_cast<double>(st.grids) : 0.0);
+            if (opt.atmosphere || opt.imager)
+                std::printf("  CPU time in the atmosphere %.3f s, in the imager %.3f s\n", st.atmosphere_seconds, st.imager_seconds);
             std::printf("  %llu NaN or infinite samples\n", static_cast<unsigned long long>(st.nonfinite_samples));
         }
         for (const std::string& w : st.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

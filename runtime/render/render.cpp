@@ -453,7 +453,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     std::atomic<bool> nonfinite_noted{false};  // first_nonfinite is set: no thread looks again
     uint64_t printed = 0, print_dropped = 0;  // guarded by error_mutex
     std::vector<std::string> warnings;        // guarded by error_mutex
-    std::atomic<int64_t> surface_ns{0}, displacement_ns{0};  // RenderStats::surface_seconds, displacement_seconds
+    std::atomic<int64_t> surface_ns{0}, displacement_ns{0}, atmosphere_ns{0};  // RenderStats::*_seconds
     auto t0 = std::chrono::steady_clock::now();
 
     auto work = [&]() {
@@ -730,8 +730,10 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                     if (w.atmosphere) {
                         // The atmosphere along the eye ray, after the surface (P, I, E as the surface's).
                         bind([&](std::string_view name) { return w.atmosphere->vm().global(name); });
-                        if (!w.atmosphere->run(tw, th, mask, slot("Ci"), slot("Oi"), static_cast<uint32_t>(tile * o.spp + sample), err) ||
-                            !(err = w.surface_services.m_light_error).empty()) {
+                        auto atmosphere_start = thread_cpu_time();
+                        bool ran = w.atmosphere->run(tw, th, mask, slot("Ci"), slot("Oi"), static_cast<uint32_t>(tile * o.spp + sample), err);
+                        atmosphere_ns += (thread_cpu_time() - atmosphere_start).count();
+                        if (!ran || !(err = w.surface_services.m_light_error).empty()) {
                             std::lock_guard<std::mutex> lock(error_mutex);
                             if (first_error.empty()) first_error = err;
                             return;
@@ -867,6 +869,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     for (int t = 1; t < o.threads; ++t) pool.emplace_back(work);
     work();
     for (auto& t : pool) t.join();
+    stats.imager_seconds = 0;
     if (o.imager && first_error.empty()) {
         ImagerContext imager;
         imager.services = [&]() -> std::unique_ptr<ShadingServices> {
@@ -896,6 +899,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     stats.grids = grids;
     stats.surface_seconds = static_cast<double>(surface_ns.load()) * 1e-9;
     stats.displacement_seconds = static_cast<double>(displacement_ns.load()) * 1e-9;
+    stats.atmosphere_seconds = static_cast<double>(atmosphere_ns.load()) * 1e-9;
     stats.nonfinite_samples = nonfinite;
     stats.print_dropped = print_dropped;
     stats.warnings = warnings;

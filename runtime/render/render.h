@@ -102,6 +102,8 @@ struct RenderStats {
     uint64_t print_dropped = 0;
     /// CPU time inside the displacement shader, summed over the threads.
     double displacement_seconds = 0;
+    /// CPU time inside the atmosphere (volume) and imager shaders, summed over the threads.
+    double atmosphere_seconds = 0, imager_seconds = 0;
     /// Samples whose colour came out NaN or infinite (they are shaded black instead).
     uint64_t nonfinite_samples = 0;
     /// With RenderOptions::check_nonfinite: the first instruction that wrote a NaN or an infinity

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -10,6 +11,8 @@
 #include <vector>
 
 #include <fmt/format.h>
+
+#include <time.h>
 
 namespace mortar::render {
 
@@ -39,6 +42,13 @@ public:
 private:
     ShadingServices& m_surface;
 };
+
+// The calling thread's CPU time (RenderStats counts shader time so, whatever else runs).
+std::chrono::nanoseconds thread_cpu_time() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return std::chrono::seconds(ts.tv_sec) + std::chrono::nanoseconds(ts.tv_nsec);
+}
 
 void copy_triple(float* to, const float* from, float fill) {
     if (from) std::copy(from, from + 3 * N, to);
@@ -98,6 +108,7 @@ bool run_imager(const ShaderInstance& imager, const ImagerContext& context, cons
     const int tiles_x = (image.width + kTile - 1) / kTile, tiles_y = (image.height + kTile - 1) / kTile;
     const int tiles = tiles_x * tiles_y;
     std::atomic<int> next{0};
+    std::atomic<int64_t> imager_ns{0};
     std::mutex mutex;
     std::string first_error;                                 // guarded by mutex
     uint64_t printed = 0, dropped = 0, nonfinite = 0;         // guarded by mutex
@@ -147,7 +158,10 @@ bool run_imager(const ShaderInstance& imager, const ImagerContext& context, cons
                 }
                 if (alpha) alpha[l] = a;
             }
-            if (!vm->run(tw, th, err, nullptr, static_cast<uint32_t>(job))) return fail(err);
+            const auto start = thread_cpu_time();
+            const bool ran = vm->run(tw, th, err, nullptr, static_cast<uint32_t>(job));
+            imager_ns += (thread_cpu_time() - start).count();
+            if (!ran) return fail(err);
             uint64_t bad = 0;
             for (int l = 0; l < lanes; ++l) {
                 const size_t q = pixel(l);
@@ -192,6 +206,7 @@ bool run_imager(const ShaderInstance& imager, const ImagerContext& context, cons
     for (auto& t : pool) t.join();
     stats.nonfinite_samples += nonfinite;
     stats.print_dropped += dropped;
+    stats.imager_seconds += static_cast<double>(imager_ns.load()) * 1e-9;
     if (!first_error.empty()) {
         error = first_error;
         return false;
