@@ -1240,6 +1240,8 @@ void Codegen::gen_loop(const Stmt& s) {
 void Codegen::gen_light_statement(const Stmt& s) {
     Reg L = global_reg("L", BaseType::Vector, true);
     size_t argi = 0;
+    // Tells the VM where the light is for shadow("raytrace", ...): at Ps - L, or far along -L.
+    emit_call(row_of("__lightform", "x(f)"), Reg{}, {const_float(s.kind == StmtKind::Solar ? 1.0f : 0.0f)});
     if (s.kind == StmtKind::Illuminate) {
         Reg from = convert(gen(*s.args[argi++]), RegKind::Triple);
         emit(Op::SUB, L.id, global_reg("Ps", BaseType::Point, true).id, from.id);

@@ -20,7 +20,7 @@ target_include_directories(mortar_runtime PRIVATE $<TARGET_PROPERTY:hwy::hwy,INT
 target_link_libraries(mortar_runtime PUBLIC mortar_bytecode glm::glm fmt::fmt)
 
 # The renderer (no image files: those are image_io's).
-add_library(mortar_render STATIC render/render.cpp)
+add_library(mortar_render STATIC render/render.cpp render/scene.cpp render/shadow_map.cpp)
 target_link_libraries(mortar_render PUBLIC mortar_runtime)
 find_package(Threads REQUIRED)
 target_link_libraries(mortar_render PUBLIC Threads::Threads)

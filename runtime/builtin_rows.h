@@ -80,7 +80,7 @@ inline ParsedSignature parse_builtin_signature(const BuiltinRow& row) {
         size_t comma = inner.find(',');
         std::string_view item = inner.substr(0, comma);
         if (item == "...") {
-            if ((row.flags & kBuiltinTexture) || name == "filterstep")
+            if ((row.flags & kBuiltinTexture) || name == "filterstep" || name == "occlusion" || name == "indirectdiffuse")
                 p.extras = Extras::Options;
             else if (name == "printf" || name == "format")
                 p.extras = Extras::Any;

@@ -2,6 +2,7 @@
 // inside, built from the scalar functions of rsl_math.h (which native shaders call too).
 #include <regex.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -932,6 +933,137 @@ template <MapKind K, int Channels> void k_map(Exec& x, const PInstr& in) {
     }
 }
 
+// shadow(name, P, ...) and shadow(name, P1, P2, P3, P4, ...): the fraction of the light blocked
+// at P (RI 3.2 15.8). An empty name means no map: unshadowed, 0. "raytrace" asks the host to cast
+// a ray toward the light, which in a light's illuminate body sits at Ps - L and in a solar body
+// infinitely far along -L (the __lightform the compiler puts at the top of each says which); the
+// host's shadow maps are filtered over P's footprint. A map that cannot be read gives one warning
+// (per file and shader line) and 0.
+template <bool Four> void k_shadow(Exec& x, const PInstr& in) {
+    constexpr uint32_t fixed = Four ? 6 : 3;
+    const std::string& file = string_reg(x, arg_reg(x, in, 1));
+    float* d = in.p[0];
+    const bool varying = in.varying[0];
+    if (file.empty()) {
+        if (varying) for_active(x, [&](int i) { d[i] = 0.0f; });
+        else d[0] = 0.0f;
+        return;
+    }
+    ShadowOptions o;
+    for (uint32_t k = fixed; k + 1 < in.nargs; k += 2) {
+        const std::string& opt = string_reg(x, arg_reg(x, in, k));
+        const float f = reg_at(x, arg_reg(x, in, k + 1), 0);
+        if (opt == "blur") o.blur = f;
+        else if (opt == "samples") o.samples = f;
+        else if (opt == "bias") o.bias = f >= 0 ? f : __builtin_nanf("");  // negative: the host's default
+        else if (opt == "width") o.swidth = o.twidth = f;
+        else if (opt == "swidth") o.swidth = f;
+        else if (opt == "twidth") o.twidth = f;
+        else warn_once(x, "option " + opt, fmt::format("shadow() ignores the unknown option \"{}\"", opt));
+    }
+    // Where the light is: only a light shader inside illuminate or solar knows.
+    bool Lv = false, Pv = false;
+    const float* L = program(x).kind == bc::ShaderKind::Light && x.light_form >= 0 ? global_data(x, "L", Lv) : nullptr;
+    const float* Ps = L && x.light_form == 0 ? global_data(x, "Ps", Pv) : nullptr;
+    const float* u = services(x).u_wraps() ? deriv_global(x, 0) : nullptr;
+    std::vector<ShadowLookup> at;
+    std::vector<int> lanes;
+    auto add = [&](int i) {
+        ShadowLookup l;
+        if constexpr (Four) {
+            for (int c = 0; c < 3; ++c) {
+                float q[4];
+                for (int k = 0; k < 4; ++k) q[k] = reg_at(x, arg_reg(x, in, 2 + static_cast<uint32_t>(k)), i, c);
+                l.P[c] = 0.25f * (q[0] + q[1] + q[2] + q[3]);
+                l.dPdx[c] = q[1] - q[0];
+                l.dPdy[c] = q[2] - q[0];
+            }
+        } else {
+            const uint32_t p = arg_reg(x, in, 2);
+            for (int c = 0; c < 3; ++c) {
+                l.P[c] = reg_at(x, p, i, c);
+                if (reg_varying(x, p)) {
+                    Screen sd = screen_diff(x, i, [&](int k) { return reg_at(x, p, k, c); }, u);
+                    l.dPdx[c] = sd.dx;
+                    l.dPdy[c] = sd.dy;
+                }
+            }
+        }
+        if (L) {
+            l.has_light = true;
+            l.light_at_infinity = x.light_form == 1;
+            for (int c = 0; c < 3; ++c) {
+                float lc = L[Lv ? c * N + i : c];
+                l.light[c] = l.light_at_infinity ? -lc : (Ps ? Ps[Pv ? c * N + i : c] : 0.0f) - lc;
+            }
+        }
+        lanes.push_back(i);
+        at.push_back(l);
+    };
+    if (varying) for_active(x, add);
+    else add(0);
+    std::vector<float> out(at.size(), 0.0f);
+    std::string error;
+    if (!services(x).shadow(file, o, static_cast<int>(at.size()), at.data(), out.data(), error)) {
+        std::fill(out.begin(), out.end(), 0.0f);
+        warn_once(x, "file " + file, fmt::format("cannot read shadow map '{}' ({}); the light is unshadowed", file, error));
+    }
+    for (size_t k = 0; k < lanes.size(); ++k) d[varying ? lanes[k] : 0] = out[k];
+}
+
+// __lightform(solar): entering an illuminate (0) or solar (1) body.
+void k_lightform(Exec& x, const PInstr& in) { x.light_form = reg_at(x, arg_reg(x, in, 0), 0) != 0 ? 1 : 0; }
+
+// occlusion(P, N[, samples], ...) and indirectdiffuse(P, N[, samples], ...): the host casts the
+// rays. Options "samples", "maxdist", "coneangle"; N is normalised here.
+template <bool Indirect, bool CountArg> void k_occlusion(Exec& x, const PInstr& in) {
+    constexpr uint32_t fixed = CountArg ? 4 : 3;
+    OcclusionOptions o;
+    auto count = [](float f) { return f >= 1 ? (f < 4096 ? static_cast<int>(f) : 4096) : 1; };
+    if constexpr (CountArg) o.samples = count(reg_at(x, arg_reg(x, in, 3), 0));
+    for (uint32_t k = fixed; k + 1 < in.nargs; k += 2) {
+        const std::string& opt = string_reg(x, arg_reg(x, in, k));
+        const uint32_t v = arg_reg(x, in, k + 1);
+        if (program(x).regs[v].kind == bc::RegKind::String) {
+            // PRMan's string options ("distribution", "subset", ...): the defaults are the only ones here.
+            warn_once(x, "option " + opt, fmt::format("{}() ignores the option \"{}\"", Indirect ? "indirectdiffuse" : "occlusion", opt));
+            continue;
+        }
+        const float f = reg_at(x, v, 0);
+        if (opt == "samples") o.samples = count(f);
+        else if (opt == "maxdist") o.maxdist = f > 0 ? f : __builtin_inff();
+        else if (opt == "coneangle") o.coneangle = std::clamp(f, 0.0f, 1.57079633f);
+        else warn_once(x, "option " + opt, fmt::format("{}() ignores the unknown option \"{}\"", Indirect ? "indirectdiffuse" : "occlusion", opt));
+    }
+    const uint32_t p = arg_reg(x, in, 1), nr = arg_reg(x, in, 2);
+    std::vector<int> lanes;
+    std::vector<float> P, Nn;
+    auto add = [&](int i) {
+        rsl::Vec3 n(reg_at(x, nr, i, 0), reg_at(x, nr, i, 1), reg_at(x, nr, i, 2));
+        n = rsl::normalize(n);
+        for (int c = 0; c < 3; ++c) {
+            P.push_back(reg_at(x, p, i, c));
+            Nn.push_back(n[c]);
+        }
+        lanes.push_back(i);
+    };
+    const bool varying = in.varying[0];
+    if (varying) for_active(x, add);
+    else add(0);
+    const int n = static_cast<int>(lanes.size());
+    std::vector<float> occ(static_cast<size_t>(n)), light(Indirect ? 3 * static_cast<size_t>(n) : 0);
+    services(x).occlusion(o, n, P.data(), Nn.data(), occ.data(), Indirect ? light.data() : nullptr);
+    float* d = in.p[0];
+    for (int k = 0; k < n; ++k) {
+        const int i = varying ? lanes[static_cast<size_t>(k)] : 0;
+        if constexpr (Indirect) {
+            for (int c = 0; c < 3; ++c) d[varying ? c * N + i : c] = light[static_cast<size_t>(3 * k + c)];
+        } else {
+            d[i] = occ[static_cast<size_t>(k)];
+        }
+    }
+}
+
 // textureinfo(file, name, output): what the host's texture source says about the map (RI 3.2
 // 15.7), with message passing's rule: 1 and the value when its type is the output's, else 0.
 // Asking is not an error, so a file that cannot be read gives 0 and no warning.
@@ -1143,6 +1275,13 @@ const Table& registry() {
         {"environment c(s,v,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_map<MapKind::Environment, 3>); }},
         {"environment f(s,v,v,v,v,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_map<MapKind::Environment4, 1>); }},
         {"environment c(s,v,v,v,v,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_map<MapKind::Environment4, 3>); }},
+        {"shadow f(s,p,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_shadow<false>); }},
+        {"shadow f(s,p,p,p,p,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_shadow<true>); }},
+        {"__lightform x(f)", [](const PInstr&, const SelectContext&) { return fixed(&k_lightform); }},
+        {"occlusion f(p,n,f,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_occlusion<false, true>); }},
+        {"occlusion f(p,n,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_occlusion<false, false>); }},
+        {"indirectdiffuse c(p,n,f,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_occlusion<true, true>); }},
+        {"indirectdiffuse c(p,n,...)", [](const PInstr&, const SelectContext&) { return fixed(&k_occlusion<true, false>); }},
         {"textureinfo f(s,s,&f)", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
         {"textureinfo f(s,s,&f[])", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},
         {"textureinfo f(s,s,&s)", [](const PInstr&, const SelectContext&) { return fixed(&k_textureinfo); }},

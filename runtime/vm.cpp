@@ -27,6 +27,19 @@ const std::vector<LightValues>& ShadingServices::lights() {
     return none;
 }
 
+bool ShadingServices::shadow(std::string_view name, const ShadowOptions&, int n, const ShadowLookup*, float* out,
+                             std::string& error) {
+    std::fill(out, out + n, 0.0f);
+    if (name == "raytrace") return true;
+    error = "this host reads no shadow maps";
+    return false;
+}
+
+void ShadingServices::occlusion(const OcclusionOptions&, int n, const float*, const float*, float* occlusion, float* indirect) {
+    std::fill(occlusion, occlusion + n, 0.0f);
+    if (indirect) std::fill(indirect, indirect + 3 * n, 0.0f);
+}
+
 struct Vm::Impl {
     bc::Program prog;
     ShadingServices default_services;
@@ -66,6 +79,12 @@ namespace vmi {
 
 ShadingServices& services(Exec& x) { return *x.vm->services; }
 const float* deriv_global(Exec& x, int which) { return x.vm->deriv[which]; }
+const float* global_data(Exec& x, std::string_view name, bool& varying) {
+    auto it = x.vm->globals.find(name);
+    if (it == x.vm->globals.end()) return nullptr;
+    varying = x.vm->prog.regs[it->second].varying;
+    return x.vm->reg(it->second);
+}
 const std::vector<LightValues>& grid_lights(Exec& x) {
     if (!x.lights) x.lights = &x.vm->services->lights();
     return *x.lights;

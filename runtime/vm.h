@@ -41,6 +41,17 @@ struct TextureInfo {
     std::string text;
 };
 
+/// A shadow map (PRMan's convention): a depth per texel, the camera-space z of the nearest surface
+/// seen from the light (rows top to bottom), and the light's world-to-camera and world-to-screen
+/// matrices (16 floats each in RSL order, points as row vectors), as the file's "worldtocamera"
+/// and "worldtoscreen" metadata hold them.
+struct DepthMap {
+    int width = 0, height = 0;
+    std::vector<float> z;
+    float world_to_camera[16] = {};
+    float world_to_screen[16] = {};
+};
+
 /// Reads texture and environment maps for the VM (the renderer's is OpenImageIO's texture system;
 /// the VM itself links no image library).
 class TextureSource {
@@ -52,6 +63,14 @@ public:
                          float* out, std::string& error) const = 0;
     virtual bool environment(std::string_view file, const TextureOptions& o, int channels, int n, const TextureLookup* at,
                              float* out, std::string& error) const = 0;
+    /// The whole shadow map `file`, for shadow(); false, with `error`, if it cannot be read or is
+    /// not a single-channel map with both matrices.
+    virtual bool depth_map(std::string_view file, DepthMap& out, std::string& error) const {
+        (void)file;
+        (void)out;
+        error = "this host reads no shadow maps";
+        return false;
+    }
     /// textureinfo(): what the map `file` says about `name` ("resolution", "type", "channels",
     /// "viewingmatrix", "projectionmatrix"); false if the file cannot be read or does not say.
     virtual bool info(std::string_view file, std::string_view name, TextureInfo& out) const {
@@ -60,6 +79,31 @@ public:
         (void)out;
         return false;
     }
+};
+
+/// shadow()'s options ("blur", "samples", "bias", "width"/"swidth"/"twidth"). `bias` is NaN when
+/// the shader gave none (the host's default then applies).
+struct ShadowOptions {
+    float blur = 0, swidth = 1, twidth = 1;
+    float samples = 16;
+    float bias = __builtin_nanf("");
+};
+
+/// One point of a shadow() query, in "current" space: the point, its change to the next pixel and
+/// the next row (the filter's footprint), and for "raytrace" where the light is: a position, or
+/// with `light_at_infinity` the direction toward it.
+struct ShadowLookup {
+    float P[3] = {}, dPdx[3] = {}, dPdy[3] = {};
+    float light[3] = {};
+    bool light_at_infinity = false;
+    bool has_light = false;  // false: the call is not inside a light's illuminate or solar
+};
+
+/// occlusion()'s and indirectdiffuse()'s options.
+struct OcclusionOptions {
+    int samples = 16;
+    float maxdist = __builtin_inff();
+    float coneangle = 1.57079633f;  // the hemisphere
 };
 
 /// What the VM asks of its host (the renderer, or a test's grid runner): coordinate systems,
@@ -116,6 +160,18 @@ public:
     }
     /// Texture and environment maps; null: none can be read (lookups give their fill value).
     virtual const TextureSource* textures() const { return nullptr; }
+    /// shadow(name, P, ...): for each of the n points the fraction of the light blocked (0 lit, 1 in
+    /// shadow) into out. `name` is a shadow map's file or "raytrace" (a ray against the scene).
+    /// False, with `error`, if the map cannot be read (the VM then warns once and gives 0).
+    /// The default host has no scene and no maps: "raytrace" is never blocked, files cannot be read.
+    virtual bool shadow(std::string_view name, const ShadowOptions& o, int n, const ShadowLookup* at, float* out,
+                        std::string& error);
+    /// occlusion() and indirectdiffuse() at n points (P, N point-major, current space, N unit):
+    /// the cosine-weighted fraction of the cone around N that the scene hides, into `occlusion`,
+    /// and, if `indirect` is not null, the light arriving from the rest (3 floats per point). The
+    /// default host has no scene: nothing is hidden and nothing arrives.
+    virtual void occlusion(const OcclusionOptions& o, int n, const float* P, const float* N, float* occlusion,
+                           float* indirect);
     /// The clipping planes' distances along the camera's view, for depth(); defaults 0.1 and 1000.
     virtual void clipping(float& near, float& far) const {
         near = 0.1f;

@@ -60,6 +60,7 @@ struct Exec {
     uint32_t seed = 0;
     uint32_t random_calls = 0;
     const std::vector<LightValues>* lights = nullptr;  // fetched on the first lighting call
+    int light_form = -1;       // the last __lightform: 0 illuminate, 1 solar, -1 neither yet
     std::string error;         // a kernel's runtime error stops the run
 
     void recount() {
@@ -203,6 +204,8 @@ std::string& output(Exec& x);
 /// Records a warning for the host, once per key (and source line).
 void warn_once(Exec& x, const std::string& key, const std::string& message);
 float* reg_ptr(Exec& x, uint32_t reg);
+/// The storage of global `name` if the program uses it (varying or uniform as declared), else null.
+const float* global_data(Exec& x, std::string_view name, bool& varying);
 bool reg_varying(Exec& x, uint32_t reg);
 
 }  // namespace mortar::vmi

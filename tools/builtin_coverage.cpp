@@ -61,7 +61,7 @@ const Reference kRsl[] = {
     {"trace", "15.6", "no rays are traced: 0, as the specification allows"},
     {"texture", "15.7", "through OpenImageIO's texture system; options blur, width, swidth, twidth, fill, filter; channel selection"},
     {"environment", "15.7", "lat-long maps through OpenImageIO; cube maps (six files or a cross) sampled by Mortar (docs/textures.md)"},
-    {"shadow", "15.7", "shadow maps are outside this renderer (one object, no shadows)"},
+    {"shadow", "15.7", "shadow maps (slrender --shadowmap) with percentage-closer filtering: samples, blur, bias, width, swidth, twidth; \"raytrace\" casts a ray to the light; \"\" and unreadable maps are unshadowed"},
     {"textureinfo", "15.7", "\"resolution\", \"type\", \"channels\", \"viewingmatrix\", \"projectionmatrix\""},
     {"atmosphere", "15.8", "no atmosphere shader is bound: 0"}, {"displacement", "15.8", "the output parameters of the displacement shader that ran on the grid (slrender --displacement); 0 with none"},
     {"lightsource", "15.8", ""}, {"surface", "15.8", ""},

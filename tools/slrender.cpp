@@ -15,6 +15,7 @@
 
 #include "runtime/render/image_io.h"
 #include "runtime/render/render.h"
+#include "runtime/render/shadow_map.h"
 #include "tools/interrupt.h"
 #include "tools/serve.h"
 #include "tools/tool_util.h"
@@ -62,6 +63,34 @@ bool parse_shader_spec(const std::string& spec, bc::ShaderKind kind, const std::
     return true;
 }
 
+// slrender --shadowmap: the depth map of the scene from the camera given, written as a TIFF.
+int make_shadow_map(const std::string& spec, render::Object object, int width, int height, const std::string& output) {
+    render::ShadowCamera cam;
+    std::string error;
+    if (!render::parse_shadow_camera(spec, cam, error)) {
+        std::fprintf(stderr, "error: --shadowmap %s: %s\n", spec.c_str(), error.c_str());
+        return 2;
+    }
+    if (output.empty()) {
+        std::fprintf(stderr, "error: --shadowmap needs -o FILE for the map\n");
+        return 2;
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    DepthMap map;
+    if (!render::render_depth_map(object, cam, width, height, map, error)) {
+        std::fprintf(stderr, "error: --shadowmap %s: %s\n", spec.c_str(), error.c_str());
+        return 2;
+    }
+    if (!render::write_depth_map(output, map, error)) {
+        std::fprintf(stderr, "error: %s: %s\n", output.c_str(), error.c_str());
+        return 1;
+    }
+    std::printf("slrender: wrote %s (%dx%d shadow map from %g,%g,%g toward %g,%g,%g, %.2f s)\n", output.c_str(), width, height,
+                cam.from.x, cam.from.y, cam.from.z, cam.to.x, cam.to.y, cam.to.z,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -83,7 +112,13 @@ int main(int argc, char** argv) {
     std::vector<float> crop;
     app.add_option("shader", shader, "the surface shader: a .sl or .slo file, or a shipped shader's name (default: brick)");
     app.add_option("-o,--output", output, "the image to write; the format follows the extension (default: NAME.png)");
-    app.add_option("--object", object, "what to shade")->check(CLI::IsMember({"plane", "sphere"}));
+    app.add_option("--object", object, "what to shade")->check(CLI::IsMember({"plane", "sphere", "sphere+plane"}));
+    std::string shadowmap;
+    app.add_option("--shadowmap", shadowmap,
+                   "render no image but the shadow map (a TIFF of depths with PRMan's worldtocamera and worldtoscreen) "
+                   "of --object as a light at from sees it: from=X,Y,Z,to=X,Y,Z[,fov=DEGREES|coneangle=RADIANS|"
+                   "ortho=HALF]; --res sets its size, -o its file")
+        ->type_name("CAMERA");
     app.add_option("--res", res, "image size in pixels")->expected(2)->type_name("W H");
     app.add_option("--spp", spp, "samples per pixel, stratified and jittered")->check(CLI::Range(1, 4096));
     app.add_option("--aov", aovs, "also write an output varying parameter of the shader as extra channels (EXR only)")
@@ -133,6 +168,10 @@ int main(int argc, char** argv) {
         return app.exit(e) == 0 ? 0 : 2;
     }
     if (int status = tools::apply_simd_option(simd_target); status >= 0) return status;
+    auto object_of = [](const std::string& name) {
+        return name == "plane" ? render::Object::Plane : name == "sphere" ? render::Object::Sphere : render::Object::SpherePlane;
+    };
+    if (!shadowmap.empty()) return make_shadow_map(shadowmap, object_of(object), res[0], res[1], output);
     if (serve->count()) {
         // The scene comes from the same flags as a render's; the page sets the image's size,
         // samples, object and parameters itself.
@@ -268,7 +307,7 @@ int main(int argc, char** argv) {
             return 2;
         }
         opt.threads = threads;
-        opt.object = object == "plane" ? render::Object::Plane : render::Object::Sphere;
+        opt.object = object_of(object);
         opt.camera.fov = fov;
         if (!camera.empty())
             for (int i = 0; i < 3; ++i) opt.camera.position[i] = camera[static_cast<size_t>(i)];

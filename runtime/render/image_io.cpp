@@ -118,6 +118,10 @@ public:
         const TextureSource* s = source(error);
         return s && s->info(file, name, out);
     }
+    bool depth_map(std::string_view file, DepthMap& out, std::string& error) const override {
+        const TextureSource* s = source(error);
+        return s && s->depth_map(file, out, error);
+    }
 
 private:
     const TextureSource* source(std::string& error) const {
@@ -370,6 +374,34 @@ bool write_image(const std::string& path, const Image& image, std::string& error
     std::filesystem::rename(tmp, target, ec);
     if (ec) {
         error = fmt::format("cannot move the image into place: {}", ec.message());
+        std::filesystem::remove(tmp, ec);
+        return false;
+    }
+    return true;
+}
+
+bool write_depth_map(const std::string& path, const DepthMap& map, std::string& error) {
+    std::filesystem::path target(path);
+    std::filesystem::path parent = target.parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+        error = fmt::format("the folder '{}' does not exist", parent.string());
+        return false;
+    }
+    std::string why;
+    const OiioPlugin* plugin = oiio_plugin(why);
+    if (!plugin) {
+        error = "shadow maps are written through OpenImageIO, and " + why;
+        return false;
+    }
+    std::filesystem::path tmp = parent / fmt::format(".{}.tmp{}.tif", target.stem().string(), std::random_device{}());
+    std::error_code ec;
+    if (!plugin->write_depth_map(tmp.string(), map, error)) {
+        std::filesystem::remove(tmp, ec);
+        return false;
+    }
+    std::filesystem::rename(tmp, target, ec);
+    if (ec) {
+        error = fmt::format("cannot move the shadow map into place: {}", ec.message());
         std::filesystem::remove(tmp, ec);
         return false;
     }

@@ -19,6 +19,10 @@ bool can_write(const std::string& path, std::string& error);
 /// a failed write never leaves a partial image.
 bool write_image(const std::string& path, const Image& image, std::string& error);
 
+/// Writes a shadow map (render_depth_map's) as a TIFF through OpenImageIO, whatever the extension,
+/// with the light's matrices as "worldtocamera" and "worldtoscreen"; through a temporary file.
+bool write_depth_map(const std::string& path, const DepthMap& map, std::string& error);
+
 /// Encodes the image as an 8-bit sRGB PNG in memory (slrender --serve's answers).
 bool encode_png(const Image& image, std::vector<unsigned char>& out, std::string& error);
 

@@ -18,7 +18,7 @@ inline constexpr const char* kOiioPluginFile = "libmortar_oiio.so";
 /// The plugin's one exported symbol, a function returning the OiioPlugin table.
 inline constexpr const char* kOiioPluginEntry = "mortar_oiio_plugin";
 /// Raised whenever the table or the types it passes change: a plugin from another build is refused.
-inline constexpr int kOiioPluginVersion = 1;
+inline constexpr int kOiioPluginVersion = 2;
 
 /// What the plugin offers. The plugin is built with the same compiler and from the same headers
 /// as the code that loads it (it is installed with it), so the table may pass C++ types.
@@ -32,6 +32,8 @@ struct OiioPlugin {
     /// Writes the three colour channels of `image` to `path` as it is (no temporary file: the
     /// caller names one), row by row: sRGB-encoded for 8-bit formats, linear float for .hdr and .pfm.
     bool (*write_image)(const std::string& path, const Image& image, std::string& error) = nullptr;
+    /// Writes a shadow map to `path` as a TIFF (float depths, "worldtocamera" and "worldtoscreen").
+    bool (*write_depth_map)(const std::string& path, const DepthMap& map, std::string& error) = nullptr;
 };
 
 /// sRGB's encoding of a linear value, clamped to [0, 1] (NaN gives 0).

@@ -54,6 +54,68 @@ bool read_pixels(const std::string& path, int& width, int& height, int& channels
     return true;
 }
 
+// A shadow map: one channel of depths and the light's two matrices.
+bool read_depth_map(const std::string& path, DepthMap& out, std::string& error) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        error = OIIO::geterror();
+        if (error.empty()) error = "cannot open it";
+        return false;
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
+        error = "it holds no pixels";
+        return false;
+    }
+    if (static_cast<uint64_t>(spec.width) * static_cast<uint64_t>(spec.height) > (uint64_t{1} << 28)) {
+        error = fmt::format("it is {}x{}, more than a shadow map may hold in memory (1 GiB of floats)", spec.width, spec.height);
+        return false;
+    }
+    for (const char* key : {"worldtocamera", "worldtoscreen"}) {
+        Imath::M44f m;
+        if (!spec.getattribute(key, OIIO::TypeMatrix, &m)) {
+            error = fmt::format("it has no '{}' matrix, so it is not a shadow map", key);
+            return false;
+        }
+        std::copy(&m[0][0], &m[0][0] + 16, std::string_view(key) == "worldtocamera" ? out.world_to_camera : out.world_to_screen);
+    }
+    out.width = spec.width;
+    out.height = spec.height;
+    out.z.resize(static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height));
+    if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, out.z.data())) {
+        error = in->geterror();
+        if (error.empty()) error = "cannot read its depths";
+        return false;
+    }
+    return true;
+}
+
+// Shadow maps are TIFF files whatever their extension (PRMan's .tex and .shad are too): float
+// depths, the matrices in PRMan's TIFF tags, and "textureformat" saying what it is.
+bool write_depth_map(const std::string& path, const DepthMap& map, std::string& error) {
+    auto out = OIIO::ImageOutput::create("tiff");
+    if (!out) {
+        error = "OpenImageIO has no TIFF writer";
+        return false;
+    }
+    OIIO::ImageSpec spec(map.width, map.height, 1, OIIO::TypeDesc::FLOAT);
+    spec.channelnames = {"z"};
+    spec.attribute("textureformat", "Shadow");
+    Imath::M44f w2c, w2s;
+    std::copy(map.world_to_camera, map.world_to_camera + 16, &w2c[0][0]);
+    std::copy(map.world_to_screen, map.world_to_screen + 16, &w2s[0][0]);
+    spec.attribute("worldtocamera", OIIO::TypeMatrix, &w2c);
+    spec.attribute("worldtoscreen", OIIO::TypeMatrix, &w2s);
+    spec.attribute("compression", "zip");
+    bool ok = map.z.size() == static_cast<size_t>(map.width) * static_cast<size_t>(map.height) && out->open(path, spec) &&
+              out->write_image(OIIO::TypeDesc::FLOAT, map.z.data()) && out->close();
+    if (!ok) {
+        error = out->geterror();
+        if (error.empty()) error = "OpenImageIO could not write it";
+    }
+    return ok;
+}
+
 bool is_face_pattern(std::string_view file) { return file.find("%s") != std::string_view::npos; }
 
 // The six files of a pattern, read, checked (square, all the same size and channels) and made
@@ -127,6 +189,10 @@ public:
             Imath::V3f R(l.R[0], l.R[1], l.R[2]), dx(l.dRdx[0], l.dRdx[1], l.dRdx[2]), dy(l.dRdy[0], l.dRdy[1], l.dRdy[2]);
             return m_ts->environment(h, nullptr, opt, R, dx, dy, channels, r);
         });
+    }
+
+    bool depth_map(std::string_view file, DepthMap& out, std::string& error) const override {
+        return read_depth_map(std::string(file), out, error);
     }
 
     bool info(std::string_view file, std::string_view name, TextureInfo& out) const override {
@@ -303,6 +369,6 @@ TextureSource* make_texture_source() { return new OiioTextures(); }
 extern "C" __attribute__((visibility("default"))) const mortar::render::OiioPlugin* mortar_oiio_plugin() {
     static const mortar::render::OiioPlugin table{mortar::render::kOiioPluginVersion,
                                                   &mortar::render::make_texture_source, &mortar::render::can_write,
-                                                  &mortar::render::write_image};
+                                                  &mortar::render::write_image, &mortar::render::write_depth_map};
     return &table;
 }

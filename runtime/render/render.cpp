@@ -18,6 +18,8 @@
 #include <fmt/format.h>
 
 #include "runtime/hash.h"
+#include "runtime/render/scene.h"
+#include "runtime/render/shadow_map.h"
 #include "runtime/rsl_math.h"
 #include "runtime/vm.h"
 
@@ -75,7 +77,8 @@ View make_view(const RenderOptions& o) {
     Vec3 t(-rsl::dot(v.pos, v.right), -rsl::dot(v.pos, v.up), -rsl::dot(v.pos, v.forward));
     v.camera_from_world = matrix_rows(Vec3(v.right.x, v.up.x, v.forward.x), Vec3(v.right.y, v.up.y, v.forward.y),
                                       Vec3(v.right.z, v.up.z, v.forward.z), t);
-    if (o.object == Object::Sphere) {
+    if (o.object != Object::Plane) {
+        // With the ground too, both share this object space: the ground is the plane z = -1 in it.
         // The sphere's pole axis (object z) points up the world's y; object y faces the camera (-z).
         v.world_from_object = matrix_rows(Vec3(1, 0, 0), Vec3(0, 0, -1), Vec3(0, 1, 0), Vec3(0, 0, 0));
     } else {
@@ -97,7 +100,25 @@ Hit intersect(const View& view, Object object, const Vec3& dir_world) {
     const Vec3& o = view.pos;
     Vec3 pw;
     Vec3 po, n_o, dpdu_o, dpdv_o;
-    if (object == Object::Sphere) {
+    bool ground = false;
+    if (object == Object::SpherePlane) {
+        float t;
+        Shape s = Scene(object).nearest(o, dir_world, 0.0f, __builtin_inff(), t);
+        if (s == Shape::None) return h;
+        ground = s == Shape::Ground;
+    }
+    if (ground) {
+        // The ground in the shared object space: z = -1, u along x and v along y over its square.
+        const float g = Scene::kGroundHalf;
+        float t = (Scene::kGroundY - o.y) / dir_world.y;
+        pw = o + dir_world * t;
+        po = Vec3(pw.x, -pw.z, pw.y);
+        h.u = (po.x + g) / (2 * g);
+        h.v = (po.y + g) / (2 * g);
+        dpdu_o = Vec3(2 * g, 0, 0);
+        dpdv_o = Vec3(0, 2 * g, 0);
+        n_o = Vec3(0, 0, 1);
+    } else if (object != Object::Plane) {
         // |o + t d|^2 = 1, nearest t > 0.
         float b = rsl::dot(o, dir_world);
         float c = rsl::dot(o, o) - 1.0f;
@@ -197,6 +218,19 @@ private:
     float m_world_from_camera[3][3] = {};
 };
 
+// What arrives along world-space directions from past the scene: the skybox, or the background.
+void sky_along(const SceneMaps& maps, bool skybox, const Vec3& bg, int n, const Vec3* dirs, float* rgb) {
+    std::string error;
+    if (skybox) {
+        std::vector<TextureLookup> at(static_cast<size_t>(n));
+        for (int k = 0; k < n; ++k)
+            for (int c = 0; c < 3; ++c) at[static_cast<size_t>(k)].R[c] = dirs[k][c];
+        if (maps.sky(n, at.data(), rgb, error)) return;
+    }
+    for (int k = 0; k < n; ++k)
+        for (int c = 0; c < 3; ++c) rgb[3 * k + c] = bg[c];
+}
+
 // Per-thread shading services: named spaces, and the lights of the grid being shaded.
 class Services : public ShadingServices {
 public:
@@ -224,6 +258,14 @@ public:
             return true;
         }
         return false;
+    }
+
+    bool shadow(std::string_view name, const ShadowOptions& o, int n, const ShadowLookup* at, float* out,
+                std::string& error) override {
+        return m_scene->shadow(name, o, n, at, out, error);
+    }
+    void occlusion(const OcclusionOptions& o, int n, const float* P, const float* N, float* occlusion, float* indirect) override {
+        m_scene->occlusion(o, n, P, N, occlusion, indirect);
     }
 
     bool space_to_current(std::string_view from, float out[16]) override {
@@ -264,6 +306,7 @@ public:
     const Vm* m_surface = nullptr;
     const Vm* m_displacement = nullptr;
     const TextureSource* m_textures = nullptr;
+    const SceneQueries* m_scene = nullptr;
     float m_format[3] = {0, 0, 1};
     std::string m_object_name;
 
@@ -418,6 +461,12 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
         return false;
     }
     const SceneMaps maps(o.textures, o.environment, view.camera_from_world, bg);
+    // The scene's rays for shadow(), occlusion() and indirectdiffuse(); the open rays see the sky.
+    const Scene scene(o.object);
+    ShadowMaps shadow_maps(o.shadow_maps ? o.shadow_maps : o.textures);
+    const SceneQueries queries(scene, view.camera_from_world, &shadow_maps, [&](int n, const Vec3* dirs, float* rgb) {
+        sky_along(maps, !o.environment.empty(), bg, n, dirs, rgb);
+    });
     if (o.displacement && o.displacement->program.kind != bc::ShaderKind::Displacement) {
         error = fmt::format("'{}' is a {} shader, not a displacement shader", o.displacement->program.str(o.displacement->program.name),
                             bc::shader_kind_name(o.displacement->program.kind));
@@ -440,14 +489,15 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     auto t0 = std::chrono::steady_clock::now();
 
     auto work = [&]() {
-        Worker w(view, o.object == Object::Sphere);
+        Worker w(view, o.object != Object::Plane);
         std::string err;
         for (Services* s : {&w.surface_services, &w.light_services}) {
             s->m_noise = o.noise;
             s->m_textures = &maps;
             s->m_format[0] = static_cast<float>(o.width);
             s->m_format[1] = static_cast<float>(o.height);
-            s->m_object_name = o.object == Object::Sphere ? "sphere" : "plane";
+            s->m_object_name = o.object == Object::Sphere ? "sphere" : o.object == Object::Plane ? "plane" : "sphere+plane";
+            s->m_scene = &queries;
         }
         if (surface) {
             w.surface = Vm::create(surface->program, err, &w.surface_services);

@@ -14,7 +14,9 @@
 
 namespace mortar::render {
 
-enum class Object { Plane, Sphere };
+/// What the camera sees: the square [-1,1]^2 facing it, the unit sphere, or the sphere resting on
+/// a ground square (8 units across, at y = -1) that shadows and occlusion fall on.
+enum class Object { Plane, Sphere, SpherePlane };
 
 /// Pixel reconstruction: a box over the pixel, or a gaussian (exp(-2 d^2), d in pixels, cut at
 /// 1.5 pixels and lowered to zero there) over the samples around it.
@@ -60,6 +62,8 @@ struct RenderOptions {
     /// the surface and the lights see. Rays still hit the undisplaced object, so on this renderer
     /// displacement acts as bump mapping (the silhouette does not move).
     const ShaderInstance* displacement = nullptr;
+    /// Where shadow() reads its maps from (TextureSource::depth_map); null: `textures`.
+    const TextureSource* shadow_maps = nullptr;
     /// The most memory the image may take (colour and AOVs, in bytes); 0: half the machine's.
     uint64_t max_image_bytes = 0;
     /// Where the shaders' printf output goes, grid by grid (null: standard output). At most

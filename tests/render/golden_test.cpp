@@ -7,6 +7,7 @@
 
 #include "compiler/frontend.h"
 #include "runtime/render/image_io.h"
+#include "runtime/render/shadow_map.h"
 #include "tests/test_util.h"
 
 using namespace mortar;
@@ -151,6 +152,51 @@ TEST(Golden, DisplacementSkyboxAndProjections) {
         std::string mine = dir.file(scene.golden + ".png");
         ASSERT_TRUE(render::write_image(mine, img, err)) << err;
         OIIO::ImageBuf a(mine), b(std::string(MORTAR_SOURCE_DIR) + "/tests/render/golden/" + scene.golden + ".png");
+        auto cmp = OIIO::ImageBufAlgo::compare(a, b, 2.0f / 255.0f, 2.0f / 255.0f);
+        EXPECT_FALSE(cmp.error) << a.geterror() << b.geterror();
+        EXPECT_EQ(cmp.nfail, 0u) << "max difference " << cmp.maxerror << " at " << cmp.maxx << "," << cmp.maxy;
+    }
+}
+
+TEST(Golden, ShadowspotOnTheSphereAndTheGround) {
+    // matte on sphere+plane seen from above and in front, lit by shadowspot: shadowed by a ray
+    // ("raytrace"), and by a shadow map rendered from the light (filtered with a little blur).
+    const float from[3] = {2.5f, 5, -1.5f};
+    render::ShadowCamera cam;
+    cam.from = rsl::Vec3(from[0], from[1], from[2]);
+    cam.to = rsl::Vec3(0, -1, 0);
+    cam.fov = 2 * 0.7f * 180 / 3.14159265f;
+    DepthMap map;
+    std::string err;
+    ASSERT_TRUE(render::render_depth_map(render::Object::SpherePlane, cam, 256, 256, map, err)) << err;
+    test::TempDir dir;
+    const std::string map_file = dir.file("spot.tex");
+    ASSERT_TRUE(render::write_depth_map(map_file, map, err)) << err;
+    auto textures = render::make_texture_source();
+    render::ShaderInstance ambient = compile("ambientlight");
+    ambient.params = {{"intensity", {0.1f}}};
+    for (const char* kind : {"raytrace", "map"}) {
+        SCOPED_TRACE(kind);
+        render::ShaderInstance spot = compile("shadowspot");
+        spot.params = {{"from", {from[0], from[1], from[2]}}, {"to", {0, -1, 0}}, {"intensity", {35}}, {"coneangle", {0.7f}}};
+        spot.string_params = {{"shadowname", std::string(kind) == "raytrace" ? "raytrace" : map_file}};
+        if (std::string(kind) == "map") spot.params.push_back({"blur", {0.01f}});
+        render::RenderOptions opt;
+        opt.width = opt.height = 64;
+        opt.spp = 4;
+        opt.object = render::Object::SpherePlane;
+        opt.textures = textures.get();
+        const float eye[3] = {0, 2.5f, -6}, at[3] = {0, -0.4f, 0};
+        std::copy(eye, eye + 3, opt.camera.position);
+        std::copy(at, at + 3, opt.camera.look_at);
+        opt.camera.fov = 40;
+        render::Image img;
+        render::RenderStats stats;
+        ASSERT_TRUE(render::render(compile("matte"), {ambient, spot}, opt, img, stats, err)) << err;
+        EXPECT_TRUE(stats.warnings.empty()) << stats.warnings.front();
+        std::string mine = dir.file(std::string("shadowspot_") + kind + ".png");
+        ASSERT_TRUE(render::write_image(mine, img, err)) << err;
+        OIIO::ImageBuf a(mine), b(std::string(MORTAR_SOURCE_DIR) + "/tests/render/golden/shadowspot_" + kind + ".png");
         auto cmp = OIIO::ImageBufAlgo::compare(a, b, 2.0f / 255.0f, 2.0f / 255.0f);
         EXPECT_FALSE(cmp.error) << a.geterror() << b.geterror();
         EXPECT_EQ(cmp.nfail, 0u) << "max difference " << cmp.maxerror << " at " << cmp.maxx << "," << cmp.maxy;

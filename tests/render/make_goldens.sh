@@ -32,3 +32,12 @@ build/bin/slrender shinymetal --environment "$maps/sky.exr" --param "texturename
     --res 64 64 --spp 4 -o tests/render/golden/skybox_shinymetal.png
 build/bin/slrender shinymetal --displacement shaders/classic/bumpy.sl:Km=0.03 --environment "$maps/sky.exr" \
     --param "texturename=\"$maps/sky.exr\"" --camera 0 0.8 -4.7 --res 64 64 --spp 4 -o tests/render/golden/skybox_bumpy.png
+# shadowspot on the sphere and the ground, by a ray and by a shadow map from the light
+shadow_view=(--object sphere+plane --camera 0 2.5 -6 --look-at 0 -0.4 0 --fov 40 --res 64 64 --spp 4
+             --light ambientlight:intensity=0.1)
+spot=shadowspot:from=2.5,5,-1.5,to=0,-1,0,intensity=35,coneangle=0.7
+build/bin/slrender matte "${shadow_view[@]}" --light "$spot,shadowname=raytrace" -o tests/render/golden/shadowspot_raytrace.png
+map=$(mktemp -d)/spot.tex
+build/bin/slrender --object sphere+plane --shadowmap from=2.5,5,-1.5,to=0,-1,0,coneangle=0.7 --res 256 256 -o "$map"
+build/bin/slrender matte "${shadow_view[@]}" --light "$spot,shadowname=$map,blur=0.01" -o tests/render/golden/shadowspot_map.png
+rm -r "$(dirname "$map")"
