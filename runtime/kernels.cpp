@@ -965,7 +965,6 @@ template <bool Four> void k_shadow(Exec& x, const PInstr& in) {
     bool Lv = false, Pv = false;
     const float* L = program(x).kind == bc::ShaderKind::Light && x.light_form >= 0 ? global_data(x, "L", Lv) : nullptr;
     const float* Ps = L && x.light_form == 0 ? global_data(x, "Ps", Pv) : nullptr;
-    const float* u = services(x).u_wraps() ? deriv_global(x, 0) : nullptr;
     std::vector<ShadowLookup> at;
     std::vector<int> lanes;
     auto add = [&](int i) {
@@ -980,13 +979,28 @@ template <bool Four> void k_shadow(Exec& x, const PInstr& in) {
             }
         } else {
             const uint32_t p = arg_reg(x, in, 2);
-            for (int c = 0; c < 3; ++c) {
-                l.P[c] = reg_at(x, p, i, c);
-                if (reg_varying(x, p)) {
-                    Screen sd = screen_diff(x, i, [&](int k) { return reg_at(x, p, k, c); }, u);
-                    l.dPdx[c] = sd.dx;
-                    l.dPdy[c] = sd.dy;
-                }
+            for (int c = 0; c < 3; ++c) l.P[c] = reg_at(x, p, i, c);
+            if (reg_varying(x, p)) {
+                // The footprint: of the one-sided differences to the running neighbours along
+                // each axis, the shorter, so that a neighbour across a silhouette (a point on the
+                // other object, far behind) does not widen the filter over the whole map.
+                auto side = [&](int k, float* d, float& best) {
+                    float v[3], len = 0;
+                    for (int c = 0; c < 3; ++c) {
+                        v[c] = k > i ? reg_at(x, p, k, c) - l.P[c] : l.P[c] - reg_at(x, p, k, c);
+                        len += v[c] * v[c];
+                    }
+                    if (len < best) {
+                        best = len;
+                        std::copy(v, v + 3, d);
+                    }
+                };
+                const int w = x.width, col = i % w, row = i / w;
+                float bx = __builtin_inff(), by = __builtin_inff();
+                if (col + 1 < w && x.mask[i + 1]) side(i + 1, l.dPdx, bx);
+                if (col > 0 && x.mask[i - 1]) side(i - 1, l.dPdx, bx);
+                if (row + 1 < x.height && i + w < x.n && x.mask[i + w]) side(i + w, l.dPdy, by);
+                if (row > 0 && x.mask[i - w]) side(i - w, l.dPdy, by);
             }
         }
         if (L) {
@@ -1032,7 +1046,7 @@ template <bool Indirect, bool CountArg> void k_occlusion(Exec& x, const PInstr& 
         const float f = reg_at(x, v, 0);
         if (opt == "samples") o.samples = count(f);
         else if (opt == "maxdist") o.maxdist = f > 0 ? f : __builtin_inff();
-        else if (opt == "coneangle") o.coneangle = std::clamp(f, 0.0f, 1.57079633f);
+        else if (opt == "coneangle") o.coneangle = f > 0 ? std::min(f, 1.57079633f) : 0.0f;
         else warn_once(x, "option " + opt, fmt::format("{}() ignores the unknown option \"{}\"", Indirect ? "indirectdiffuse" : "occlusion", opt));
     }
     const uint32_t p = arg_reg(x, in, 1), nr = arg_reg(x, in, 2);

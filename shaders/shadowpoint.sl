@@ -16,7 +16,8 @@ shadowpoint(float intensity = 1;
 
     illuminate(from) {
         /* The map that saw this point: the one whose axis is nearest the direction from the
-           light, in the shader's space, where the six maps were rendered (90 degrees each). A
+           light, in the shader's space, where the six maps were rendered (90 degrees each, or a
+           little more so that neighbouring maps overlap at the edges). A
            negative bias asks for the renderer's own. */
         Ls = vtransform("shader", L);
         ax = abs(xcomp(Ls));

@@ -1,5 +1,6 @@
 // The ground plane, shadow() by rays and by shadow maps, and occlusion()/indirectdiffuse(), against
 // hand geometry and closed forms.
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -323,6 +324,48 @@ TEST(ShadowMap, AShadowspotWithAMapCastsTheDiscOfTheRaytracedOne) {
             ++checked;
         }
     EXPECT_GT(checked, 5000);
+}
+
+TEST(ShadowMap, ShadowpointPicksTheMapOfEachDirection) {
+    // Six 90-degree maps from a point light off to one side, one along each axis of the shader
+    // (world) space. The ground in view lies partly within 45 degrees of straight down from the
+    // light (the -y map) and partly farther out (the -x and +-z maps); a point looked up in any
+    // other map is outside it and lit, so a wrong choice leaves part of the shadow out. The
+    // shadow is where the segment from the ground point to the light passes within 1 of the
+    // sphere's centre.
+    MemoryMaps maps;
+    const char* names[6] = {"px", "nx", "py", "ny", "pz", "nz"};
+    const Vec3 axes[6] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+    const Vec3 light(2, 3, 0.5f);
+    render::ShaderInstance point = compile_file(kShaders + "shadowpoint.sl");
+    point.params = {{"from", {light.x, light.y, light.z}}, {"intensity", {20}}, {"samples", {1}}};
+    std::string err;
+    for (int k = 0; k < 6; ++k) {
+        render::ShadowCamera cam;
+        cam.from = light;
+        cam.to = light + axes[k];
+        cam.fov = 95;  // a little over 90, so that a footprint at a face's edge stays in its map
+        ASSERT_TRUE(render::render_depth_map(render::Object::SpherePlane, cam, 512, 512, maps.maps[names[k]], err)) << err;
+        point.string_params.push_back({std::string("sf") + names[k], names[k]});
+    }
+    auto inside = [&](const Vec3& p) {
+        const Vec3 d = light - p;
+        const float t = std::clamp(-rsl::dot(p, d) / rsl::dot(d, d), 0.0f, 1.0f);
+        return rsl::length(p + d * t) - 1.0f;
+    };
+    render::ShaderInstance gather = compile_text("gather.sl", kGather);
+    render::RenderOptions o = top_view(128);
+    o.shadow_maps = &maps;
+    render::RenderStats stats;
+    render::Image img = render_with(gather, {point}, o, &stats);
+    EXPECT_TRUE(stats.warnings.empty());
+    SCOPED_TRACE("six maps");
+    // A texel is at most 2 * 6 / 512 = 0.025 units on the ground in view: a margin of three.
+    expect_shadow_where(img, o, inside, 0.08f);
+    // With "raytrace" for every face, the same shadow, exactly at its edge.
+    for (auto& [name, value] : point.string_params) value = "raytrace";
+    SCOPED_TRACE("raytrace");
+    expect_shadow_where(render_with(gather, {point}, o), o, inside, 0.01f);
 }
 
 TEST(Occlusion, AnOpenSquareIsNotOccluded) {
