@@ -46,7 +46,7 @@ add_dependencies(tools_tests slc slinfo slrun slrender)
 # --help, --version, exit statuses and which stream gets what, for every program in tools/.
 target_sources(tools_tests PRIVATE tools/cli_test.cpp)
 # slrender without OpenImageIO until a texture or a format needs its plugin.
-target_sources(tools_tests PRIVATE tools/plugin_test.cpp)
+target_sources(tools_tests PRIVATE tools/plugin_test.cpp tools/shadowmap_cli_test.cpp)
 add_dependencies(tools_tests mortar_oiio)
 add_dependencies(tools_tests builtin_coverage)
 gtest_discover_tests(tools_tests DISCOVERY_TIMEOUT 60)
@@ -72,6 +72,7 @@ add_executable(render_tests render/render_test.cpp render/textures_test.cpp rend
 target_sources(render_tests PRIVATE render/native_match_test.cpp)
 target_sources(render_tests PRIVATE render/classic_test.cpp render/displacement_test.cpp render/projection_test.cpp)
 target_sources(render_tests PRIVATE render/stages_test.cpp render/shipped_test.cpp)
+target_sources(render_tests PRIVATE render/shadow_test.cpp)
 target_link_libraries(render_tests PRIVATE mortar_compiler mortar_render GTest::gtest GTest::gtest_main)
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(render_tests PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -112,6 +113,7 @@ target_include_directories(stability_report PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(stability_report PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_sources(golden_tests PRIVATE render/texture_test.cpp render/skybox_test.cpp)
 target_sources(golden_tests PRIVATE render/cubemap_test.cpp render/textureinfo_test.cpp)
+target_sources(golden_tests PRIVATE render/shadow_map_file_test.cpp)
 
 # The embedding API through its shared libraries, as a host links them (include/mortar/).
 add_executable(api_tests api/api_test.cpp)

@@ -20,7 +20,7 @@ namespace {
 const std::string kShaders = std::string(MORTAR_SOURCE_DIR) + "/shaders/";
 
 // The object every shipped shader is rendered on.
-constexpr render::Object kShippedObject = render::Object::Sphere;  // MERGE: switch to the sphere over the ground plane
+constexpr render::Object kShippedObject = render::Object::SpherePlane;  // the sphere on the ground plane
 
 std::vector<std::string> shipped_shaders() {
     std::vector<std::string> paths;
