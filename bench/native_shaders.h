@@ -123,23 +123,43 @@ public:
         else if (c.sv.hx && c.sv.dx != 0) ddv = rsl::safe_div(sf.dx, c.sv.dx);
     }
 
-    /// |Du(p) du| + |Dv(p) dv| at lane i: how much p changes across one grid step.
+    /// filterwidth(p) at lane i: with the renderer's footprint, the length of p's change across it
+    /// along the image's two axes; without, |Du(p) du| + |Dv(p) dv|.
     float width(const Chain& c, int i, const float* p) const {
         float fu, fv;
         param(c, i, p, fu, fv);
+        if (const Footprint* f = footprint())
+            return rsl::length(Vec3(fu * f->ux[i] + fv * f->vx[i], fu * f->uy[i] + fv * f->vy[i], 0.0f));
         return std::fabs(fu * (m_g.du ? m_g.du[i] : 0.0f)) + std::fabs(fv * (m_g.dv ? m_g.dv[i] : 0.0f));
     }
 
+    /// filtercenter(p) at lane i: p moved along its derivatives to the centre of the sample's cell.
+    float center(const Chain& c, int i, const float* p) const {
+        float fu, fv;
+        param(c, i, p, fu, fv);
+        const Footprint* f = footprint();
+        if (!f || !f->cx || !f->cy) return p[i];
+        return p[i] + (fu * f->ux[i] + fv * f->vx[i]) * f->cx[i] + (fu * f->uy[i] + fv * f->vy[i]) * f->cy[i];
+    }
+
     /// filterwidth of the varying point p (component-major, kGridSize lanes) at lane i: the square
-    /// root of the area its grid step spans, sqrt(|Du(p) du x Dv(p) dv|).
+    /// root of the area it sweeps over the footprint (without one, over a grid step,
+    /// sqrt(|Du(p) du x Dv(p) dv|)).
     float point_width(const Chain& c, int i, const float* p) const {
         Vec3 pu, pv;
         for (int k = 0; k < 3; ++k) param(c, i, p + k * kGridSize, pu[k], pv[k]);
+        if (const Footprint* f = footprint())
+            return rsl::sqrt(rsl::length(rsl::cross(pu * f->ux[i] + pv * f->vx[i], pu * f->uy[i] + pv * f->vy[i])));
         float dui = m_g.du ? m_g.du[i] : 0.0f, dvi = m_g.dv ? m_g.dv[i] : 0.0f;
         return rsl::sqrt(rsl::length(rsl::cross(pu * dui, pv * dvi)));
     }
 
 private:
+    const Footprint* footprint() const {
+        const Footprint* f = m_g.services ? m_g.services->footprint() : nullptr;
+        return f && f->ux && f->vx && f->uy && f->vy ? f : nullptr;
+    }
+
     Screen screen(int i, const float* p, bool wraps) const {
         auto unwrap = [wraps](float d) { return !wraps ? d : d > 0.5f ? d - 1.0f : d < -0.5f ? d + 1.0f : d; };
         const uint8_t* mask = m_g.mask;
@@ -174,39 +194,56 @@ inline void brick_surface(render::NativeGrid& g, float Ka = 1.0f, float Kd = 1.0
     }
 }
 
-/// shaders/brick_aa.sl: the brick pattern box-filtered over each point's footprint, the footprint
-/// from Du and Dv of the pattern's coordinates over the grid.
+/// shaders/brick_aa.sl: the brick pattern filtered over each sample's footprint with the pixel
+/// filter's shape (a box, or a gaussian with option("PixelFilter") "gaussian").
 inline void brick_aa_surface(render::NativeGrid& g, float Ka = 1.0f, float Kd = 1.0f, Vec3 Cbrick = Vec3(0.5f, 0.15f, 0.14f),
                              Vec3 Cmortar = Vec3(0.5f, 0.5f, 0.5f)) {
     constexpr float kBrickWidth = 0.25f, kBrickHeight = 0.08f, kMortar = 0.01f;
     const float bmwidth = kBrickWidth + kMortar, bmheight = kBrickHeight + kMortar;
     const float mwf = rsl::safe_div(kMortar * 0.5f, bmwidth), mhf = rsl::safe_div(kMortar * 0.5f, bmheight);
-    // The shader's macros, with their constant parts folded as the compiler folds them.
-    const float s_run = 1.0f - 2.0f * mwf, t_run = 1.0f - 2.0f * mhf, s_far = 1.0f - mwf, t_far = 1.0f - mhf;
-    auto frac = [](float x) { return x - rsl::floor(x); };
-    auto sintegral = [&](float x) {
-        return rsl::floor(x) * s_run + rsl::max(0.0f, frac(x) - mwf) - rsl::max(0.0f, frac(x) - s_far);
+    bool gaussian = false;
+    if (g.services) {
+        NamedValue v;
+        gaussian = g.services->info("option", "PixelFilter", v) && v.kind == bc::RegKind::String && v.text && *v.text == "gaussian";
+    }
+    const rsl::StepFilter filter = gaussian ? rsl::StepFilter::Gaussian : rsl::StepFilter::Box;
+    // The shader's brickrow, brickintegral and brickfiltered, operation for operation.
+    auto row = [&](float lo, float hi, float m) {
+        float r = 0.0f;
+        for (float k = -2.0f; k <= 2.0f; k += 1.0f)
+            r += rsl::filtered_step(filter, k + m, lo, hi) - rsl::filtered_step(filter, k + 1.0f - m, lo, hi);
+        return r;
     };
-    auto tintegral = [&](float x) {
-        return rsl::floor(x) * t_run + rsl::max(0.0f, frac(x) - mhf) - rsl::max(0.0f, frac(x) - t_far);
+    auto integral = [](float x, float m) {
+        return rsl::floor(x) * (1.0f - 2.0f * m) + rsl::max(0.0f, x - rsl::floor(x) - m) - rsl::max(0.0f, x - rsl::floor(x) - (1.0f - m));
+    };
+    auto filtered = [&](float x, float w, float m) {
+        float r;
+        if (gaussian) {
+            float sigma = w * 0.288675135f;
+            r = sigma < 0.6f ? row(x - 2.0f * sigma, x + 2.0f * sigma, m) : 1.0f - 2.0f * m;
+        } else {
+            r = w < 4.0f ? row(x - 0.5f * w, x + 0.5f * w, m) : rsl::safe_div(integral(x + 0.5f * w, m) - integral(x - 0.5f * w, m), w);
+        }
+        return rsl::clamp(r, 0.0f, 1.0f);
     };
     float ss[kGridSize], tt[kGridSize];
     for (int i = 0; i < g.n; ++i) {
         if (!g.mask[i]) continue;
         ss[i] = rsl::safe_div(g.s[i], bmwidth);
         tt[i] = rsl::safe_div(g.t[i], bmheight);
-        if (rsl::mod(tt[i] * 0.5f, 1.0f) > 0.5f) ss[i] += 0.5f;
     }
     const std::vector<LightValues>& lights = g.lights();
     GridDerivatives d(g);
-    constexpr float kMinWidth = 1e-7f;
     for (int i = 0; i < g.n; ++i) {
         if (!g.mask[i]) continue;
         GridDerivatives::Chain c = d.chain(i);
-        float swidth = rsl::max(d.width(c, i, ss), kMinWidth);
-        float twidth = rsl::max(d.width(c, i, tt), kMinWidth);
-        float w = rsl::safe_div(sintegral(ss[i] + 0.5f * swidth) - sintegral(ss[i] - 0.5f * swidth), swidth);
-        float h = rsl::safe_div(tintegral(tt[i] + 0.5f * twidth) - tintegral(tt[i] - 0.5f * twidth), twidth);
+        float swidth = d.width(c, i, ss);
+        float twidth = d.width(c, i, tt);
+        float sx = d.center(c, i, ss), tx = d.center(c, i, tt);
+        if (rsl::mod(tx * 0.5f, 1.0f) > 0.5f) sx += 0.5f;
+        float w = filtered(sx - rsl::floor(sx), swidth, mwf);
+        float h = filtered(tx - rsl::floor(tx), twidth, mhf);
         Vec3 Ct = rsl::mix(Cmortar, Cbrick, w * h);
         Vec3 Nf = rsl::faceforward(rsl::normalize(lane3(g.N, i)), lane3(g.I, i), lane3(g.Ng, i));
         shade(g, i, diffuse_lit(lights, i, Ct, Nf, Ka, Kd));

@@ -760,12 +760,60 @@ void param_derivs(Exec& x, const Chain& c, int i, const float* p, bool varying, 
     else if (sv.hx && sv.dx != 0) ddv = rsl::safe_div(sf.dx, sv.dx);
 }
 
-enum class DerivKind { Du, Dv, Deriv, Area, CalcNormal, FilterWidth, FilterWidthP };
+// The renderer's footprint of lane i's sample (ShadingServices::footprint): how u and v change
+// across it along the image's x and y axes; false for a host that gives none.
+bool footprint_at(Exec& x, int i, float& ux, float& vx, float& uy, float& vy) {
+    const Footprint* f = services(x).footprint();
+    if (!f || !f->ux || !f->vx || !f->uy || !f->vy) return false;
+    ux = f->ux[i];
+    vx = f->vx[i];
+    uy = f->uy[i];
+    vy = f->vy[i];
+    return true;
+}
+
+// filterwidth of a float with d/du fu and d/dv fv at lane i. With a footprint: the length of its
+// change across the footprint along the image's two axes, sqrt(ex^2 + ey^2), the width of the
+// box with the variance it has over the sample's cell (its extent, where it changes along one
+// axis). Without: |Du(x) du| + |Dv(x) dv|, its change across one grid step.
+float filter_width(Exec& x, int i, float fu, float fv, const float* du, const float* dv) {
+    float ux, vx, uy, vy;
+    if (footprint_at(x, i, ux, vx, uy, vy)) return rsl::length(Vec3(fu * ux + fv * vx, fu * uy + fv * vy, 0.0f));
+    return std::fabs(fu * (du ? du[i] : 0.0f)) + std::fabs(fv * (dv ? dv[i] : 0.0f));
+}
+
+// x at the centre of lane i's footprint (filtercenter): x moved along its derivatives from the
+// sample to its cell's centre; x itself without a footprint or a centre.
+float filter_center(Exec& x, int i, float value, float fu, float fv) {
+    float ux, vx, uy, vy;
+    const Footprint* f = services(x).footprint();
+    if (!footprint_at(x, i, ux, vx, uy, vy) || !f->cx || !f->cy) return value;
+    return value + (fu * ux + fv * vx) * f->cx[i] + (fu * uy + fv * vy) * f->cy[i];
+}
+
+enum class DerivKind { Du, Dv, Deriv, Area, CalcNormal, FilterWidth, FilterWidthP, FilterCenter };
+
+// Where a derivative's result goes into the register it differentiates (x = filtercenter(x)),
+// the lanes are written to `scratch` first and copied once all are computed: a lane written
+// early would otherwise be its neighbours' difference.
+float* unaliased(const PInstr& in, int operands, float* scratch) {
+    for (int k = 1; k <= operands; ++k)
+        if (in.varying[k] && in.p[k] == in.p[0]) return scratch;
+    return in.p[0];
+}
+
+void copy_active(Exec& x, const float* from, float* to, int comps) {
+    if (from == to) return;
+    for_active(x, [&](int i) {
+        for (int c = 0; c < comps; ++c) to[i + c * N] = from[i + c * N];
+    });
+}
 
 template <DerivKind K> void k_deriv(Exec& x, const PInstr& in) {
     uint32_t dest = arg_reg(x, in, 0);
     int comps = bc::components(program(x).regs[dest].kind);
-    float* d = in.p[0];
+    float scratch[3 * N];
+    float* d = unaliased(in, K == DerivKind::Deriv ? 2 : 1, scratch);
     const float* a = in.p[1];
     bool av = in.varying[1];
     const float* du = deriv_global(x, 2);
@@ -773,10 +821,15 @@ template <DerivKind K> void k_deriv(Exec& x, const PInstr& in) {
     for_active(x, [&](int i) {
         Chain chain = chain_at(x, i);
         if (K == DerivKind::FilterWidth) {
-            // |Du(x) du| + |Dv(x) dv|: how much x changes across one grid step.
             float fu, fv;
             param_derivs(x, chain, i, a, av, fu, fv);
-            d[i] = std::fabs(fu * (du ? du[i] : 0.0f)) + std::fabs(fv * (dv ? dv[i] : 0.0f));
+            d[i] = filter_width(x, i, fu, fv, du, dv);
+            return;
+        }
+        if (K == DerivKind::FilterCenter) {
+            float fu, fv;
+            param_derivs(x, chain, i, a, av, fu, fv);
+            d[i] = filter_center(x, i, av ? a[i] : a[0], fu, fv);
             return;
         }
         if (K == DerivKind::Du || K == DerivKind::Dv || K == DerivKind::Deriv) {
@@ -796,20 +849,55 @@ template <DerivKind K> void k_deriv(Exec& x, const PInstr& in) {
         if (K == DerivKind::CalcNormal) {
             Lane<Vec3>::store(d, i, rsl::cross(pu, pv));
         } else {
-            float dui = du ? du[i] : 0.0f, dvi = dv ? dv[i] : 0.0f;
-            float a2 = rsl::length(rsl::cross(pu * dui, pv * dvi));
+            // The area P sweeps over the footprint (the parallelogram of its changes along the
+            // image's axes), or without one over a grid step, |Du(P) du x Dv(P) dv|.
+            float ux, vx, uy, vy, a2;
+            if (footprint_at(x, i, ux, vx, uy, vy)) {
+                a2 = rsl::length(rsl::cross(pu * ux + pv * vx, pu * uy + pv * vy));
+            } else {
+                float dui = du ? du[i] : 0.0f, dvi = dv ? dv[i] : 0.0f;
+                a2 = rsl::length(rsl::cross(pu * dui, pv * dvi));
+            }
             d[i] = K == DerivKind::FilterWidthP ? rsl::sqrt(a2) : a2;
         }
     });
+    copy_active(x, d, in.p[0], comps);
 }
 
-// filterstep(edge, x): step(edge, x) box-filtered over x's change across one grid step,
-// |Du(x) du| + |Dv(x) dv| (the usual filter width); filterstep(edge, x0, x1): over [x0, x1].
+// The value of register `reg` at lane i (component c).
+float reg_at(Exec& x, uint32_t reg, int i, int c = 0) {
+    const float* p = reg_ptr(x, reg);
+    return reg_varying(x, reg) ? p[c * N + i] : p[c];
+}
+
+// filterstep(edge, x): step(edge, x) filtered over filterwidth(x) around filtercenter(x), the
+// sample's cell; filterstep(edge, x0,
+// x1): over [x0, x1]. Options: "filter" "box" (the default), "triangle" or "gaussian" (rsl_math.h's
+// filtered_step), and "width" w, which scales the interval about its centre.
 template <bool Range> void k_filterstep(Exec& x, const PInstr& in) {
     const float* du = deriv_global(x, 2);
     const float* dv = deriv_global(x, 3);
     float* d = in.p[0];
     auto val = [&](int a, int i) { return in.varying[a] ? in.p[a][i] : in.p[a][0]; };
+    rsl::StepFilter filter = rsl::StepFilter::Box;
+    uint32_t width_reg = 0;
+    bool scaled = false;
+    for (uint32_t k = Range ? 4 : 3; k + 1 < in.nargs; k += 2) {
+        const std::string& opt = string_reg(x, arg_reg(x, in, k));
+        const uint32_t v = arg_reg(x, in, k + 1);
+        if (opt == "width" && program(x).regs[v].kind == bc::RegKind::Float) {
+            width_reg = v;
+            scaled = true;
+        } else if (opt == "filter" && program(x).regs[v].kind == bc::RegKind::String) {
+            const std::string& name = string_reg(x, v);
+            if (name == "box") filter = rsl::StepFilter::Box;
+            else if (name == "triangle") filter = rsl::StepFilter::Triangle;
+            else if (name == "gaussian") filter = rsl::StepFilter::Gaussian;
+            else warn_once(x, "filter " + name, fmt::format("filterstep() has no filter \"{}\" (box, triangle, gaussian); using a box", name));
+        } else {
+            warn_once(x, "option " + opt, fmt::format("filterstep() ignores the option \"{}\"", opt));
+        }
+    }
     auto lane = [&](int i) {
         float edge = val(1, i), lo, hi;
         if (Range) {
@@ -818,19 +906,26 @@ template <bool Range> void k_filterstep(Exec& x, const PInstr& in) {
         } else {
             float fu, fv;
             param_derivs(x, chain_at(x, i), i, in.p[2], in.varying[2], fu, fv);
-            float w = std::fabs(fu * (du ? du[i] : 0.0f)) + std::fabs(fv * (dv ? dv[i] : 0.0f));
-            float c = val(2, i);
+            float w = filter_width(x, i, fu, fv, du, dv);
+            float c = filter_center(x, i, val(2, i), fu, fv);
             lo = c - 0.5f * w;
             hi = c + 0.5f * w;
         }
-        if (hi <= lo) return rsl::step(edge, lo);
-        return rsl::clamp(rsl::safe_div(hi - edge, hi - lo), 0.0f, 1.0f);
+        if (scaled) {
+            float s = reg_at(x, width_reg, i), c = lo + 0.5f * (hi - lo), h = 0.5f * (hi - lo) * s;
+            lo = c - h;
+            hi = c + h;
+        }
+        return rsl::filtered_step(filter, edge, lo, hi);
     };
     if (!in.varying[0]) {
         d[0] = lane(0);
         return;
     }
-    for_active(x, [&](int i) { d[i] = lane(i); });
+    float scratch[N];
+    float* out = Range ? d : unaliased(in, 2, scratch);
+    for_active(x, [&](int i) { out[i] = lane(i); });
+    copy_active(x, out, d, 1);
 }
 
 // --- texture and environment maps ----------------------------------------------------------------
@@ -841,11 +936,6 @@ template <bool Range> void k_filterstep(Exec& x, const PInstr& in) {
 // and the "fill" value.
 enum class MapKind { Texture, Texture4, Environment, Environment4 };
 
-// The value of register `reg` at lane i (component c).
-float reg_at(Exec& x, uint32_t reg, int i, int c = 0) {
-    const float* p = reg_ptr(x, reg);
-    return reg_varying(x, reg) ? p[c * N + i] : p[c];
-}
 
 template <MapKind K, int Channels> void k_map(Exec& x, const PInstr& in) {
     constexpr bool env = K == MapKind::Environment || K == MapKind::Environment4;
@@ -1168,6 +1258,7 @@ const Table& registry() {
         {"specularbrdf c(v,n,v,f)", [](const PInstr& in, const SelectContext&) { return lanes<&specularbrdf_v>(in); }},
         {"filterwidth f(f)", [](const PInstr&, const SelectContext&) { return fixed(&k_deriv<DerivKind::FilterWidth>); }},
         {"filterwidth f(p)", [](const PInstr&, const SelectContext&) { return fixed(&k_deriv<DerivKind::FilterWidthP>); }},
+        {"filtercenter f(f)", [](const PInstr&, const SelectContext&) { return fixed(&k_deriv<DerivKind::FilterCenter>); }},
         {"pulse f(f,f,f)", [](const PInstr& in, const SelectContext&) { return lanes<&rsl::pulse>(in); }},
         {"pulsetrain f(f,f,f)", [](const PInstr& in, const SelectContext&) { return lanes<&rsl::pulsetrain>(in); }},
         {"filteredstep f(f,f,f)", [](const PInstr& in, const SelectContext&) { return lanes<&rsl::filteredstep>(in); }},

@@ -297,6 +297,28 @@ inline float filteredpulsetrain(float edge, float period, float x, float w) noex
     return clamp(safe_div(integral(x + 0.5f * w) - integral(x - 0.5f * w), w), 0.0f, 1.0f);
 }
 
+/// The filters of filterstep (RI 3.2's names), each spanning the interval [lo, hi] it is given:
+/// a box over it; a triangle peaking at its centre; a gaussian exp(-8 ((x - c) / (hi - lo))^2),
+/// RI's gaussian filter of that width (standard deviation (hi - lo) / 4), not truncated.
+enum class StepFilter { Box, Triangle, Gaussian };
+
+/// step(edge, .) filtered with `f` over [lo, hi]: the share of the filter at or above `edge`.
+/// The box gives a clamped linear ramp, the triangle a clamped pair of parabolas, the gaussian its
+/// cumulative distribution. An empty or reversed interval gives step(edge, lo).
+inline float filtered_step(StepFilter f, float edge, float lo, float hi) noexcept {
+    if (!(hi > lo)) return step(edge, lo);
+    const float w = hi - lo;
+    if (f == StepFilter::Box) return clamp(safe_div(hi - edge, w), 0.0f, 1.0f);
+    // z: the centre's distance above the edge in half-widths.
+    const float z = safe_div((lo + 0.5f * w) - edge, 0.5f * w);
+    if (f == StepFilter::Triangle) {
+        const float t = clamp(z, -1.0f, 1.0f);
+        return t < 0.0f ? 0.5f * (1.0f + t) * (1.0f + t) : 1.0f - 0.5f * (1.0f - t) * (1.0f - t);
+    }
+    // sigma = w / 4, so (c - edge) / sigma = 2 z; Phi(y) = erfc(-y / sqrt(2)) / 2.
+    return clamp(0.5f * std::erfc(-z * 1.41421356f), 0.0f, 1.0f);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Geometry
 

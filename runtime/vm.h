@@ -88,6 +88,16 @@ struct NamedValue {
 /// theirs, "-name" for the lights without it (RI 3.2 13.3).
 bool light_in_category(std::string_view light_category, std::string_view wanted);
 
+/// The footprint of each lane's sample on the surface: how u and v change across the part of
+/// the image the sample stands for (its cell: its pixel divided among the pixel's strata), along
+/// the image's x axis (ux, vx) and its y axis (uy, vy); and where the cell's centre lies from the
+/// sample, in those two steps (cx, cy in [-0.5, 0.5]: a jittered sample is off its cell's centre;
+/// null: at the sample). Arrays of kGridSize lanes.
+struct Footprint {
+    const float *ux = nullptr, *vx = nullptr, *uy = nullptr, *vy = nullptr;
+    const float *cx = nullptr, *cy = nullptr;
+};
+
 class ShadingServices {
 public:
     virtual ~ShadingServices() = default;
@@ -114,6 +124,9 @@ public:
         (void)out;
         return false;
     }
+    /// The samples' footprints (the renderer's), from which filterwidth, area and filterstep
+    /// take their widths; null: those use |Du(x) du| + |Dv(x) dv| and the grid's du and dv.
+    virtual const Footprint* footprint() const { return nullptr; }
     /// Texture and environment maps; null: none can be read (lookups give their fill value).
     virtual const TextureSource* textures() const { return nullptr; }
     /// The clipping planes' distances along the camera's view, for depth(); defaults 0.1 and 1000.

@@ -21,6 +21,7 @@ add_executable(runtime_tests
   runtime/vm_test.cpp
   runtime/noise_test.cpp
   runtime/builtins_test.cpp
+  runtime/footprint_test.cpp
   runtime/simd_test.cpp)
 target_link_libraries(runtime_tests PRIVATE mortar_compiler mortar_runtime GTest::gtest GTest::gtest_main)
 target_compile_definitions(runtime_tests PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -68,7 +69,7 @@ add_dependencies(watch_tests slrender)
 gtest_discover_tests(watch_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(render_tests render/render_test.cpp render/textures_test.cpp render/simd_render_test.cpp)
-target_sources(render_tests PRIVATE render/native_match_test.cpp)
+target_sources(render_tests PRIVATE render/native_match_test.cpp render/footprint_render_test.cpp)
 target_sources(render_tests PRIVATE render/classic_test.cpp render/displacement_test.cpp render/projection_test.cpp)
 target_link_libraries(render_tests PRIVATE mortar_compiler mortar_render GTest::gtest GTest::gtest_main)
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR})

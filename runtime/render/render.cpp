@@ -139,6 +139,36 @@ Hit intersect(const View& view, Object object, const Vec3& dir_world) {
     return h;
 }
 
+// How u and v change across a sample's share of the image (its cell: `cell_x` by `cell_y`
+// image-plane units, the pixel divided among the strata), from the ray differentials of the hit
+// (Igehy 1999): in camera space the eye is at the origin and the ray through image-plane point
+// (cx, cy) runs along d = (cx, cy, 1), so P = P.z d, and moving the image point by e moves the hit,
+// within its tangent plane, by P.z (e - d (Ng . e) / (Ng . d)). That motion is then written in
+// dPdu and dPdv (least squares). A change beyond the whole parameter range (at the pole, where
+// dPdu vanishes, and edge-on, where Ng . d does) is taken as the whole range, 1.
+void footprint_of(const Hit& h, float cell_x, float cell_y, float out[4]) {
+    const Vec3 d = h.P * rsl::safe_div(1.0f, h.P.z);
+    const float nd = rsl::dot(h.Ng, d);
+    const float a = rsl::dot(h.dPdu, h.dPdu), b = rsl::dot(h.dPdu, h.dPdv), c = rsl::dot(h.dPdv, h.dPdv);
+    const float det = a * c - b * b;
+    for (int axis = 0; axis < 2; ++axis) {
+        const Vec3 e = axis == 0 ? Vec3(cell_x, 0.0f, 0.0f) : Vec3(0.0f, cell_y, 0.0f);
+        const Vec3 dP = (e - d * rsl::safe_div(rsl::dot(h.Ng, e), nd)) * h.P.z;
+        const float pu = rsl::dot(h.dPdu, dP), pv = rsl::dot(h.dPdv, dP);
+        float du = 1.0f, dv = 1.0f;
+        if (det > 1e-12f * a * c) {
+            du = (c * pu - b * pv) / det;
+            dv = (a * pv - b * pu) / det;
+        } else {
+            if (a > 0) du = pu / a;
+            if (c > 0) dv = pv / c;
+        }
+        auto bound = [](float x) { return std::isfinite(x) ? std::clamp(x, -1.0f, 1.0f) : 1.0f; };
+        out[2 * axis] = bound(du);
+        out[2 * axis + 1] = bound(dv);
+    }
+}
+
 // The maps the shaders see: the host's files, plus the skybox as "raytrace". A file is looked up
 // along the direction as given (RSL shaders turn R into the map's space themselves, as shinymetal
 // does with vtransform("world", R)); "raytrace" takes current-space directions, like trace(), and
@@ -208,6 +238,7 @@ public:
     const Vm* surface_shader() const override { return m_surface; }
     const Vm* displacement_shader() const override { return m_displacement; }
     const TextureSource* textures() const override { return m_textures; }
+    const Footprint* footprint() const override { return &m_footprint; }
 
     // option("Format") is the full frame's width, height and pixel aspect ratio (1);
     // attribute("identifier:name") names the object.
@@ -216,6 +247,11 @@ public:
             out.kind = bc::RegKind::Float;
             out.length = 3;
             out.data = m_format;
+            return true;
+        }
+        if (kind == "option" && name == "PixelFilter") {
+            out.kind = bc::RegKind::String;
+            out.text = &m_pixel_filter;
             return true;
         }
         if (kind == "attribute" && name == "identifier:name") {
@@ -266,6 +302,8 @@ public:
     const TextureSource* m_textures = nullptr;
     float m_format[3] = {0, 0, 1};
     std::string m_object_name;
+    std::string m_pixel_filter;
+    Footprint m_footprint;
 
 private:
     const View& m_view;
@@ -423,6 +461,9 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                             bc::shader_kind_name(o.displacement->program.kind));
         return false;
     }
+    // A sample's cell in image-plane units (the footprints' extent): the pixel over the strata.
+    const float cell_x = 2 * scale * (aspect >= 1 ? aspect : 1) / static_cast<float>(o.width) / static_cast<float>(sx);
+    const float cell_y = -2 * scale / (aspect >= 1 ? 1 : aspect) / static_cast<float>(o.height) / static_cast<float>(sy);
     // How a ray's direction changes to the next pixel's, for the sky's filter footprint.
     const Vec3 ray_dx = view.right * (2 * scale * (aspect >= 1 ? aspect : 1) / static_cast<float>(o.width));
     const Vec3 ray_dy = view.up * (-2 * scale / (aspect >= 1 ? 1 : aspect) / static_cast<float>(o.height));
@@ -448,6 +489,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
             s->m_format[0] = static_cast<float>(o.width);
             s->m_format[1] = static_cast<float>(o.height);
             s->m_object_name = o.object == Object::Sphere ? "sphere" : "plane";
+            s->m_pixel_filter = o.filter == Filter::Gaussian ? "gaussian" : "box";
         }
         if (surface) {
             w.surface = Vm::create(surface->program, err, &w.surface_services);
@@ -497,6 +539,11 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
         }
         std::vector<Hit> hits(N);
         uint8_t mask[N];
+        // Each lane's footprint (Footprint's ux, vx, uy, vy, cx, cy, N lanes each), which the VMs read.
+        std::vector<float> foot(6 * N, 0.0f);
+        for (Services* s : {&w.surface_services, &w.light_services})
+            s->m_footprint = Footprint{foot.data(),         foot.data() + N,     foot.data() + 2 * N,
+                                       foot.data() + 3 * N, foot.data() + 4 * N, foot.data() + 5 * N};
         std::vector<Vec3> behind(N, bg);                       // what each lane sees past the object
         std::vector<TextureLookup> sky_at(N), sky_query;  // every lane's ray; those looked up
         std::vector<int> sky_lanes;
@@ -541,6 +588,14 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                         Vec3 dir = rsl::normalize(view.forward + view.right * cx + view.up * cy);
                         hits[static_cast<size_t>(lane)] = intersect(view, o.object, dir);
                         mask[lane] = hits[static_cast<size_t>(lane)].hit ? 1 : 0;
+                        if (mask[lane]) {
+                            float f[4];
+                            footprint_of(hits[static_cast<size_t>(lane)], cell_x, cell_y, f);
+                            for (int k = 0; k < 4; ++k) foot[static_cast<size_t>(k * N + lane)] = f[k];
+                            // The stratum's centre from the sample, in cells.
+                            foot[static_cast<size_t>(4 * N + lane)] = 0.5f - jx;
+                            foot[static_cast<size_t>(5 * N + lane)] = 0.5f - jy;
+                        }
                         if (!o.environment.empty()) {
                             TextureLookup& l = sky_at[static_cast<size_t>(lane)];
                             for (int c = 0; c < 3; ++c) {
@@ -553,18 +608,12 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                 bool any = false;
                 for (int l = 0; l < lanes; ++l) any |= mask[l] != 0;
                 if (any) {
-                    // du, dv: the parametric step to the neighbouring pixel's sample (one-sided
-                    // at the grid's edge and the silhouette).
+                    // du, dv: how far u and v reach across the sample's footprint (the length
+                    // of their change along the image's two axes, so filterwidth(u) == du).
                     auto step = [&](int l, bool along_u) {
-                        int i = l % tw, j = l / tw;
-                        auto value = [&](int k) { return along_u ? hits[static_cast<size_t>(k)].u : hits[static_cast<size_t>(k)].v; };
-                        int a = along_u ? (i + 1 < tw ? l + 1 : -1) : (j + 1 < th ? l + tw : -1);
-                        int b = along_u ? (i > 0 ? l - 1 : -1) : (j > 0 ? l - tw : -1);
-                        float d = 0;
-                        if (a >= 0 && mask[a]) d = std::fabs(value(a) - value(l));
-                        else if (b >= 0 && mask[b]) d = std::fabs(value(l) - value(b));
-                        if (along_u && d > 0.5f) d = 1 - d;  // across the sphere's seam
-                        return d;
+                        float x = foot[static_cast<size_t>((along_u ? 0 : 1) * N + l)];
+                        float y = foot[static_cast<size_t>((along_u ? 2 : 3) * N + l)];
+                        return std::sqrt(x * x + y * y);
                     };
                     // The surface's globals (and first a displacement's, through its own slots).
                     auto bind = [&](auto&& slot_of) {

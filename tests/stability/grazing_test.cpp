@@ -223,8 +223,10 @@ TEST(Grazing, LitShadersNeverSparkle) {
 }
 
 TEST(Grazing, AntialiasedBrickNeverSparkles) {
-    // The same for brick_aa, whose box filter divides a difference of its pattern's integral by
-    // the filter width.
+    // The same for brick_aa, whose filters once left [0, 1] where a width collapsed (a pixel with
+    // no hit neighbour one way, e.g. a plane one pixel high, gave du or dv 0 and the box a quotient
+    // of rounding errors, down to -0.44). The footprint now comes from the ray's differentials,
+    // and w and h are sums of filtered steps, clamped.
     const Shaders& sh = shaders();
     const Bounds b = lit_shaders(true).back();
     int total = 0;
@@ -240,10 +242,5 @@ TEST(Grazing, AntialiasedBrickNeverSparkles) {
             total += n;
         }
     RecordProperty("sparkles", total);
-    if (total > 0)
-        GTEST_SKIP() << "known bug (shaders/brick_aa.sl): where the renderer's du or dv is 0 (a pixel with no hit neighbour "
-                        "that way, e.g. a plane one pixel high) its widths fall to MINFILTERWIDTH = 1e-7 and w * h, a quotient "
-                        "of rounding errors, leaves [0, 1], down to negative colours:"
-                     << report;
-    EXPECT_EQ(total, 0);
+    EXPECT_EQ(total, 0) << report;
 }

@@ -57,7 +57,7 @@ TEST(SpherePole, BrickAndBrickAaStayFiniteWithFiniteFilterWidths) {
             for (int k = 0; k < 2; ++k) {
                 const float w = r.image.aov[static_cast<size_t>(px) * 2 + static_cast<size_t>(k)];
                 ASSERT_TRUE(std::isfinite(w)) << "pixel " << px;
-                ASSERT_GE(w, 1e-7f) << "pixel " << px;  // brick_aa's MINFILTERWIDTH
+                ASSERT_GT(w, 0.0f) << "pixel " << px;  // the ray's footprint has an extent everywhere
                 ASSERT_LT(w, 100.0f) << "pixel " << px;
             }
         }
@@ -128,13 +128,11 @@ TEST(SpherePole, FilterWidthOfSCoversAtLeastHalfOfItsChangeToTheNeighbouringPixe
     ASSERT_GT(checked, 5000);
     RecordProperty("short_widths", short_width);
     RecordProperty("zero_widths", zero_width);
-    if (short_width > 0)
-        GTEST_SKIP() << "known bug (runtime/render/render.cpp, du and dv): du is u's change to the pixel on the right only and dv "
-                        "v's change to the pixel below only, so where u runs down the screen filterwidth(s) = |Du(s) du| + |Dv(s) dv| "
-                        "misses it: "
-                     << short_width << " of " << checked << " pixels within 45 px of the pole have filterwidth(s) below half of "
-                     << "s's change to their neighbours, " << zero_width << " of them exactly 0 (the row through the pole)";
-    EXPECT_EQ(short_width, 0);
+    // Once a bug: du was u's change to the pixel on the right only, so where u ran down the screen
+    // filterwidth(s) missed it (1619 of 6105 pixels short, 45 of them 0). The footprint now spans
+    // both of the image's axes.
+    EXPECT_EQ(short_width, 0) << short_width << " of " << checked << " pixels within 45 px of the pole have filterwidth(s) below half of "
+                              << "s's change to their neighbours, " << zero_width << " of them exactly 0";
 }
 
 TEST(SpherePole, AntialiasedBrickStaysWithinTheMixOfItsTwoColours) {
@@ -163,10 +161,7 @@ TEST(SpherePole, AntialiasedBrickStaysWithinTheMixOfItsTwoColours) {
         }
     ASSERT_GT(hits, 8000);
     RecordProperty("outside", outside);
-    if (outside > 0)
-        GTEST_SKIP() << "known bug (shaders/brick_aa.sl, with the filter widths above): where swidth or twidth falls to "
-                        "MINFILTERWIDTH = 1e-7, far below float's spacing at ss, tt ~ 1..11 (1.2e-7 .. 9.5e-7), the integrals' "
-                        "difference is rounding, w * h reaches 1.19 and the colour leaves the mix: "
-                     << outside << " of " << hits << " pixels," << where;
-    EXPECT_EQ(outside, 0);
+    // Once a bug (18 pixels, w * h up to 1.19, where a width fell to 1e-7 and the integrals'
+    // difference was rounding); w and h are now clamped sums of filtered steps.
+    EXPECT_EQ(outside, 0) << outside << " of " << hits << " pixels," << where;
 }
