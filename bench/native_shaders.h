@@ -223,7 +223,9 @@ inline void brick_aa_surface(render::NativeGrid& g, float Ka = 1.0f, float Kd = 
             float sigma = w * 0.288675135f;
             r = sigma < 0.6f ? row(x - 2.0f * sigma, x + 2.0f * sigma, m) : 1.0f - 2.0f * m;
         } else {
-            r = w < 4.0f ? row(x - 0.5f * w, x + 0.5f * w, m) : rsl::safe_div(integral(x + 0.5f * w, m) - integral(x - 0.5f * w, m), w);
+            r = w < 2.0f ? rsl::filteredpulse(m - 1.0f, -m, x, w) + rsl::filteredpulse(m, 1.0f - m, x, w) +
+                               rsl::filteredpulse(1.0f + m, 2.0f - m, x, w)
+                         : rsl::safe_div(integral(x + 0.5f * w, m) - integral(x - 0.5f * w, m), w);
         }
         return rsl::clamp(r, 0.0f, 1.0f);
     };

@@ -13,7 +13,7 @@
 
 /* The 1-D brick indicator (1 on [k + m, k + 1 - m] for each whole k, mortar elsewhere) filtered
    with `filter` over [lo, hi]: the filtered steps up at k + m and down at k + 1 - m, for the
-   periods from -2 to 2, which hold every interval inside [-2, 3]. */
+   periods k from -2 to 2, which hold every interval inside [-2, 3]. */
 float brickrow(float lo, hi, m; string filter)
 {
     float r = 0, k;
@@ -24,8 +24,10 @@ float brickrow(float lo, hi, m; string filter)
 
 /* The indicator at x in [0, 1) filtered over a footprint of width w (filterwidth's, the width of a
    box with the footprint's variance): with the pixel filter's shape, a box of width w or a gaussian
-   of the same variance. Beyond what five periods hold, a box is the integral's difference and a
-   gaussian the train's mean (its first harmonic is then below 1e-4). */
+   of the same variance. A box within three periods is the sum of the three bricks' filtered pulses
+   (exact, and cheap: one vectorised builtin each), a wider one the integral's difference; a
+   gaussian is the sum of five periods' filtered steps, and beyond what they hold the train's mean
+   (its first harmonic is then below 1e-4). */
 float brickfiltered(float x, w, m; string filter)
 {
     float r;
@@ -36,8 +38,8 @@ float brickfiltered(float x, w, m; string filter)
         else
             r = 1 - 2 * m;
     } else {
-        if (w < 4)
-            r = brickrow(x - 0.5 * w, x + 0.5 * w, m, "box");
+        if (w < 2)
+            r = filteredpulse(m - 1, -m, x, w) + filteredpulse(m, 1 - m, x, w) + filteredpulse(1 + m, 2 - m, x, w);
         else
             r = (brickintegral(x + 0.5 * w, m) - brickintegral(x - 0.5 * w, m)) / w;
     }

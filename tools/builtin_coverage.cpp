@@ -41,7 +41,7 @@ const Reference kRsl[] = {
     {"log", "15.1", "arguments <= 0 give minus the largest float"}, {"mod", "15.1", "mod(x, 0) = 0"},
     {"abs", "15.1", ""}, {"sign", "15.1", ""}, {"floor", "15.1", ""}, {"ceil", "15.1", ""}, {"round", "15.1", ""},
     {"min", "15.1", ""}, {"max", "15.1", ""}, {"clamp", "15.1", ""}, {"mix", "15.1, 15.3", ""}, {"step", "15.1", ""},
-    {"smoothstep", "15.1", ""}, {"filterstep", "15.1", "always a box filter; the filter options are accepted and ignored"},
+    {"smoothstep", "15.1", ""}, {"filterstep", "15.1", "\"filter\": box (the default), triangle, gaussian; \"width\"; not catmull-rom"},
     {"spline", "15.1", "catmull-rom only; the basis name is accepted"}, {"Du", "15.1", ""}, {"Dv", "15.1", ""},
     {"Deriv", "15.1", ""}, {"random", "15.1", ""}, {"noise", "15.1", "the lecture's gradient noise, or a variant (docs/noise.md)"},
     {"pnoise", "15.1", ""}, {"cellnoise", "15.1", ""},

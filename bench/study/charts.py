@@ -229,6 +229,32 @@ def draw(rows, out):
         fig.tight_layout()
         save(fig, f"pareto_{name}")
 
+    # Error against samples per pixel for brick and brick_aa: analytic filtering and supersampling
+    # compose (each sample filters its own share of the pixel), so both fall without a floor.
+    conv = [r for r in configs(rows) if r["shader"] in ("brick", "brick_aa") and r["rmse"]]
+    if conv:
+        fig, ax = plt.subplots(figsize=(7, 5))
+        by = defaultdict(list)
+        for r in conv:
+            by[(r["shader"], r["object"])].append(r)
+        for (shader, obj), rs in sorted(by.items()):
+            rs.sort(key=lambda r: r["spp"])
+            ax.plot([r["spp"] for r in rs], [r["rmse"] for r in rs], "o-" if obj == "plane" else "s--",
+                    color=style(("conv", shader)), ms=4, lw=1.2, label=f"{shader}, {obj}")
+        refs = [r for r in rows if r["study"] == "reference" and r["shader"] == "brick" and r["rmse"]]
+        for r in refs:
+            ax.axhline(r["rmse"], color="grey", ls=":" if r["object"] == "plane" else "-.", lw=0.8,
+                       label=f"the {r['object']} reference's last doubling ({r['rmse']:.1e})")
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")
+        ax.set_xlabel("samples per pixel")
+        ax.set_ylabel("RMSE against the converged reference")
+        ax.set_title("brick point-sampled and brick_aa filtered over each sample's cell", fontsize=10)
+        ax.grid(True, which="both", alpha=0.25)
+        ax.legend(fontsize=7, loc="best", framealpha=0.85)
+        fig.tight_layout()
+        save(fig, "convergence_brick")
+
     # VM/native ratios.
     labels = [sh for sh in SHADERS if any(default_ratios(rows, sh, o) for o in OBJECTS)]
     if labels:

@@ -200,12 +200,12 @@ float run_probe(const mortar::bc::Program& prog, float x, float w, float m) {
 
 TEST(BrickAa, TheBoxFilteredRowIsThePatternsExactAverage) {
     // brick_aa's box: the average of the row's indicator over [x - w/2, x + w/2], for footprints
-    // inside one brick, across its mortar, over several periods and past the five the edges hold.
+    // inside one brick, across its mortar, over several periods and past the three the edges hold.
     mortar::bc::Program prog;
     ASSERT_TRUE(compile("probe.sl", brick_row_probe("box"), prog));
     const double m = 0.01 * 0.5 / 0.26;  // MWF
     for (double x = 0.0; x < 1.0; x += 1.0 / 64)
-        for (double w : {1e-3, 0.01, 0.05, 0.3, 1.0, 2.5, 3.9, 4.0, 7.3, 50.0}) {
+        for (double w : {1e-3, 0.01, 0.05, 0.3, 1.0, 1.9, 2.0, 2.5, 3.9, 7.3, 50.0}) {
             const float got = run_probe(prog, static_cast<float>(x), static_cast<float>(w), static_cast<float>(m));
             EXPECT_NEAR(got, brick_average(x - w / 2, x + w / 2, m), 2e-5) << "x " << x << " w " << w;
         }

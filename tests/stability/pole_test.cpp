@@ -78,9 +78,10 @@ TEST(SpherePole, AntialiasedBrickIsWithinItsStatedErrorOfAConvergedReferenceNear
     // brick at 256 stratified, jittered samples per pixel, box-filtered: the pixel's true average
     // of the pattern to about 0.001 (stability_report compares it with 1024 samples). brick_aa at
     // 1 sample per pixel should come close to it; the bounds were measured (mean error within 16
-    // pixels of the pole 0.0137, within 4 pixels 0.0351 on this machine) and are asserted with a
+    // pixels of the pole 0.0024, within 4 pixels 0.0070 on this machine) and are asserted with a
     // margin of about 1.5x. The unfiltered brick at 1 sample is measured for comparison (0.0154 and
-    // 0.0704): filtering helps little at the pole, for the reason the next test gives.
+    // 0.0704). Before the footprints came from the rays, brick_aa managed only 0.0137 and 0.0351:
+    // its widths missed u's change down the screen (the next test).
     const Shaders& sh = shaders();
     render::RenderOptions one = pole_view(kSize, 1), ref = pole_view(kSize, 256);
     for (render::RenderOptions* o : {&one, &ref}) {
@@ -95,8 +96,8 @@ TEST(SpherePole, AntialiasedBrickIsWithinItsStatedErrorOfAConvergedReferenceNear
     ASSERT_GT(near4.pixels, 40);
     RecordProperty("mean_error_16px", std::to_string(near16.mean));
     RecordProperty("mean_error_4px", std::to_string(near4.mean));
-    EXPECT_LT(near16.mean, 0.02) << "within 16 pixels of the pole";
-    EXPECT_LT(near4.mean, 0.05) << "within 4 pixels of the pole";
+    EXPECT_LT(near16.mean, 0.0036) << "within 16 pixels of the pole";
+    EXPECT_LT(near4.mean, 0.0105) << "within 4 pixels of the pole";
 }
 
 TEST(SpherePole, FilterWidthOfSCoversAtLeastHalfOfItsChangeToTheNeighbouringPixels) {

@@ -258,7 +258,7 @@ int main() {
     const Disc al16d = disc_difference(al1.image, ref.image, 16), refd = disc_difference(ref4.image, ref.image, 16);
     summary.add("brick_aa at the pole", "error against brick at 256 spp",
                 fmt::format("largest pixel error {:.3f} (a whole brick/mortar contrast is 0.36)", aa16.max),
-                fmt::format("mean error {:.4f} within 16 px, {:.4f} within 4 px (asserted < 0.02, < 0.05)", aa16.mean, aa4.mean),
+                fmt::format("mean error {:.4f} within 16 px, {:.4f} within 4 px (asserted < 0.0036, < 0.0105)", aa16.mean, aa4.mean),
                 fmt::format("unfiltered brick: {:.4f}; the reference's own error {:.4f}", al16d.mean, refd.mean));
 
     // Filter widths against the footprint, and brick_aa's colours.
@@ -283,8 +283,10 @@ int main() {
             }
         summary.add("filterwidth(s) at the pole", "below half of s's change to the neighbouring pixels",
                     fmt::format("{} of {} pixels within 45 px; {} are 0 (the row through the pole)", short_width, checked, zero_width),
-                    fmt::format("{} pixels (where u runs across the screen)", checked - short_width),
-                    "du is u's change to the right-hand pixel only (render.cpp); finite everywhere");
+                    fmt::format("{} pixels", checked - short_width),
+                    fmt::format("the ray's footprint along both image axes (render.cpp); smallest filterwidth / change {:.2f}; "
+                                "finite everywhere",
+                                worst_ratio));
         render::RenderOptions c = pole_view(pole_size, 1);
         c.background[0] = c.background[1] = c.background[2] = -1.0f;
         c.aovs = {"out_swidth", "out_twidth"};
@@ -301,10 +303,10 @@ int main() {
             lowest_green = std::fmin(lowest_green, rgb[1]);
         }
         summary.add("brick_aa at the pole", "colour outside mix(Cmortar, Cbrick, [0, 1])",
-                    fmt::format("{} of {} pixels (lowest green {:.3f}, below Cbrick's 0.15: w * h = {:.2f})", outside, hits, lowest_green,
+                    fmt::format("{} of {} pixels (lowest green {:.3f}; Cbrick's is 0.15, w * h = {:.2f})", outside, hits, lowest_green,
                                 (0.5 - lowest_green) / 0.35),
                     fmt::format("{} pixels; swidth, twidth finite everywhere", hits - outside),
-                    fmt::format("{} pixels have a width at MINFILTERWIDTH = 1e-7", at_floor));
+                    fmt::format("{} pixels have a width of 1e-7 or less", at_floor));
     }
 
     // --- 3. Grazing angles and silhouettes ---------------------------------------------------------
@@ -395,7 +397,7 @@ int main() {
                 "sphere, pole, plane at 30 .. 0 degrees, 1 and 16 spp", "0 pixels outside the lit range");
     summary.add("brick_aa at grazing angles", "sparkles (outside [0.14, 1] and the background)",
                 fmt::format("{} pixels, lowest value {:.3f}", all_sparkles[1], lowest_aa), "the same views otherwise",
-                "widths at MINFILTERWIDTH where du or dv is 0 (no neighbour that way)");
+                "w and h: clamped sums of filtered steps over the ray's footprint");
     summary.add("faceforward", "I . Nref = +-0, +-denormal, +-1e-30", "never", "N if I . Nref < 0, else -N (uniform, varying, masked)",
                 "Nf . I <= 0 at every hit pixel of every view");
 
