@@ -20,6 +20,7 @@ add_library(mortar_compiler STATIC
   builtins.cpp
   typecheck.cpp
   codegen.cpp
+  bandlimit.cpp
   frontend.cpp)
 target_include_directories(mortar_compiler
   PUBLIC ${PROJECT_SOURCE_DIR}

@@ -6,6 +6,7 @@ add_executable(compiler_tests
   compiler/typecheck_test.cpp
   compiler/diagnostics_test.cpp
   compiler/bad_input_test.cpp
+  compiler/bandlimit_test.cpp
   lecture/lecture_test.cpp)
 target_link_libraries(compiler_tests PRIVATE mortar_compiler GTest::gtest GTest::gtest_main)
 target_include_directories(compiler_tests PRIVATE ${PROJECT_SOURCE_DIR})
