@@ -6,6 +6,7 @@ add_executable(compiler_tests
   compiler/typecheck_test.cpp
   compiler/diagnostics_test.cpp
   compiler/bad_input_test.cpp
+  compiler/bandlimit_test.cpp
   lecture/lecture_test.cpp)
 target_link_libraries(compiler_tests PRIVATE mortar_compiler GTest::gtest GTest::gtest_main)
 target_include_directories(compiler_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -21,6 +22,7 @@ add_executable(runtime_tests
   runtime/vm_test.cpp
   runtime/noise_test.cpp
   runtime/builtins_test.cpp
+  runtime/footprint_test.cpp
   runtime/simd_test.cpp
   runtime/lane_loops_test.cpp)
 target_link_libraries(runtime_tests PRIVATE mortar_compiler mortar_runtime GTest::gtest GTest::gtest_main)
@@ -69,7 +71,7 @@ add_dependencies(watch_tests slrender)
 gtest_discover_tests(watch_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(render_tests render/render_test.cpp render/textures_test.cpp render/simd_render_test.cpp)
-target_sources(render_tests PRIVATE render/native_match_test.cpp)
+target_sources(render_tests PRIVATE render/native_match_test.cpp render/footprint_render_test.cpp)
 target_sources(render_tests PRIVATE render/classic_test.cpp render/displacement_test.cpp render/projection_test.cpp)
 target_sources(render_tests PRIVATE render/stages_test.cpp render/shipped_test.cpp)
 target_sources(render_tests PRIVATE render/shadow_test.cpp)

@@ -57,7 +57,7 @@ TEST(SpherePole, BrickAndBrickAaStayFiniteWithFiniteFilterWidths) {
             for (int k = 0; k < 2; ++k) {
                 const float w = r.image.aov[static_cast<size_t>(px) * 2 + static_cast<size_t>(k)];
                 ASSERT_TRUE(std::isfinite(w)) << "pixel " << px;
-                ASSERT_GE(w, 1e-7f) << "pixel " << px;  // brick_aa's MINFILTERWIDTH
+                ASSERT_GT(w, 0.0f) << "pixel " << px;  // the ray's footprint has an extent everywhere
                 ASSERT_LT(w, 100.0f) << "pixel " << px;
             }
         }
@@ -78,9 +78,10 @@ TEST(SpherePole, AntialiasedBrickIsWithinItsStatedErrorOfAConvergedReferenceNear
     // brick at 256 stratified, jittered samples per pixel, box-filtered: the pixel's true average
     // of the pattern to about 0.001 (stability_report compares it with 1024 samples). brick_aa at
     // 1 sample per pixel should come close to it; the bounds were measured (mean error within 16
-    // pixels of the pole 0.0137, within 4 pixels 0.0351 on this machine) and are asserted with a
+    // pixels of the pole 0.0024, within 4 pixels 0.0070 on this machine) and are asserted with a
     // margin of about 1.5x. The unfiltered brick at 1 sample is measured for comparison (0.0154 and
-    // 0.0704): filtering helps little at the pole, for the reason the next test gives.
+    // 0.0704). Before the footprints came from the rays, brick_aa managed only 0.0137 and 0.0351:
+    // its widths missed u's change down the screen (the next test).
     const Shaders& sh = shaders();
     render::RenderOptions one = pole_view(kSize, 1), ref = pole_view(kSize, 256);
     for (render::RenderOptions* o : {&one, &ref}) {
@@ -95,8 +96,8 @@ TEST(SpherePole, AntialiasedBrickIsWithinItsStatedErrorOfAConvergedReferenceNear
     ASSERT_GT(near4.pixels, 40);
     RecordProperty("mean_error_16px", std::to_string(near16.mean));
     RecordProperty("mean_error_4px", std::to_string(near4.mean));
-    EXPECT_LT(near16.mean, 0.02) << "within 16 pixels of the pole";
-    EXPECT_LT(near4.mean, 0.05) << "within 4 pixels of the pole";
+    EXPECT_LT(near16.mean, 0.0036) << "within 16 pixels of the pole";
+    EXPECT_LT(near4.mean, 0.0105) << "within 4 pixels of the pole";
 }
 
 TEST(SpherePole, FilterWidthOfSCoversAtLeastHalfOfItsChangeToTheNeighbouringPixels) {
@@ -128,13 +129,11 @@ TEST(SpherePole, FilterWidthOfSCoversAtLeastHalfOfItsChangeToTheNeighbouringPixe
     ASSERT_GT(checked, 5000);
     RecordProperty("short_widths", short_width);
     RecordProperty("zero_widths", zero_width);
-    if (short_width > 0)
-        GTEST_SKIP() << "known bug (runtime/render/render.cpp, du and dv): du is u's change to the pixel on the right only and dv "
-                        "v's change to the pixel below only, so where u runs down the screen filterwidth(s) = |Du(s) du| + |Dv(s) dv| "
-                        "misses it: "
-                     << short_width << " of " << checked << " pixels within 45 px of the pole have filterwidth(s) below half of "
-                     << "s's change to their neighbours, " << zero_width << " of them exactly 0 (the row through the pole)";
-    EXPECT_EQ(short_width, 0);
+    // Once a bug: du was u's change to the pixel on the right only, so where u ran down the screen
+    // filterwidth(s) missed it (1619 of 6105 pixels short, 45 of them 0). The footprint now spans
+    // both of the image's axes.
+    EXPECT_EQ(short_width, 0) << short_width << " of " << checked << " pixels within 45 px of the pole have filterwidth(s) below half of "
+                              << "s's change to their neighbours, " << zero_width << " of them exactly 0";
 }
 
 TEST(SpherePole, AntialiasedBrickStaysWithinTheMixOfItsTwoColours) {
@@ -163,10 +162,7 @@ TEST(SpherePole, AntialiasedBrickStaysWithinTheMixOfItsTwoColours) {
         }
     ASSERT_GT(hits, 8000);
     RecordProperty("outside", outside);
-    if (outside > 0)
-        GTEST_SKIP() << "known bug (shaders/brick_aa.sl, with the filter widths above): where swidth or twidth falls to "
-                        "MINFILTERWIDTH = 1e-7, far below float's spacing at ss, tt ~ 1..11 (1.2e-7 .. 9.5e-7), the integrals' "
-                        "difference is rounding, w * h reaches 1.19 and the colour leaves the mix: "
-                     << outside << " of " << hits << " pixels," << where;
-    EXPECT_EQ(outside, 0);
+    // Once a bug (18 pixels, w * h up to 1.19, where a width fell to 1e-7 and the integrals'
+    // difference was rounding); w and h are now clamped sums of filtered steps.
+    EXPECT_EQ(outside, 0) << outside << " of " << hits << " pixels," << where;
 }
