@@ -1039,6 +1039,7 @@ Reg Codegen::gen_inline(const Expr& e, Reg want) {
     m_loops.clear();
     gen_stmt(*f.body);
     m_loops = std::move(saved_loops);
+    set_line(e.loc);  // what follows the body (copying the result out) is the call's line
     InlineInfo done = std::move(m_inlines.back());
     m_inlines.pop_back();
     for (uint32_t j : done.return_jumps) m_out.code[j].a = here();
@@ -1169,6 +1170,7 @@ void Codegen::gen_if(const Stmt& s) {
         uint32_t br = emit(Op::BRF, c.id, 0);
         gen_stmt(*s.body[0]);
         if (s.body.size() > 1) {
+            set_line(s.loc);  // the jump over the else branch is the if statement's
             uint32_t skip = emit(Op::JMP, 0);
             m_out.code[br].b = here();
             gen_stmt(*s.body[1]);
@@ -1182,6 +1184,7 @@ void Codegen::gen_if(const Stmt& s) {
     ++m_varying_depth;
     gen_stmt(*s.body[0]);
     if (s.body.size() > 1) {
+        set_line(s.loc);  // the mask operations are the if statement's, not a branch's last line
         uint32_t elsev = emit(Op::ELSEV, 0);
         m_out.code[ifv].b = elsev;
         gen_stmt(*s.body[1]);
@@ -1189,6 +1192,7 @@ void Codegen::gen_if(const Stmt& s) {
     } else {
         m_out.code[ifv].b = here();
     }
+    set_line(s.loc);
     emit(Op::ENDIFV);
     --m_varying_depth;
 }
@@ -1218,6 +1222,7 @@ void Codegen::gen_loop(const Stmt& s) {
     gen_stmt(*s.body[0]);
     LoopInfo done = std::move(m_loops.back());
     m_loops.pop_back();
+    set_line(s.loc);  // the step and the jump back are the loop statement's, not its body's last line
     uint32_t cont = here();
     if (varying) emit(Op::CONTPOINT);
     for (uint32_t j : done.continue_jumps) m_out.code[j].a = cont;

@@ -10,6 +10,7 @@ add_library(mortar_runtime STATIC
   vm.cpp
   kernels.cpp
   grid.cpp
+  profile.cpp
   simd.cpp
   simd_noise.cpp)
 target_include_directories(mortar_runtime PUBLIC ${PROJECT_SOURCE_DIR})

@@ -88,6 +88,7 @@ bool run_grid(const bc::Program& program, const GridOptions& opt, GridResult& re
     auto vm = Vm::create(program, error, services ? services : &bare);
     if (!vm) return false;
     vm->set_instruction_budget(opt.instruction_budget);
+    vm->set_profiling(opt.profile);
     std::vector<Capture> caps;
     for (const auto& name : opt.capture) {
         Capture c;
@@ -132,7 +133,12 @@ bool run_grid(const bc::Program& program, const GridOptions& opt, GridResult& re
                     return false;
                 }
             }
-            if (!vm->run(w, h, error, nullptr, tile_index++)) return false;
+            const int64_t start = opt.measure_time ? thread_cpu_ns() : 0;
+            const bool ran = vm->run(w, h, error, nullptr, tile_index++);
+            if (opt.measure_time) result.vm_seconds += static_cast<double>(thread_cpu_ns() - start) * 1e-9;
+            if (opt.profile && (!ran || (tx + opt.tile_width >= opt.width && ty + opt.tile_height >= opt.height)))
+                result.profile = vm->profile();  // after the last tile, or the one that failed
+            if (!ran) return false;
             result.instructions += vm->executed();
             ++result.tiles;
             result.output += vm->take_output();

@@ -19,6 +19,10 @@ struct GridOptions {
     uint64_t instruction_budget = 50'000'000;
     /// The noise behind noise(), snoise() and pnoise() (when no services are given).
     noise::Variant noise = noise::Variant::Gradient;
+    /// Profile the shader per instruction (GridResult::profile; Vm::set_profiling).
+    bool profile = false;
+    /// Measure the thread's CPU time in the VM (GridResult::vm_seconds): a system call or two per tile.
+    bool measure_time = false;
 };
 
 struct GridResult {
@@ -27,6 +31,9 @@ struct GridResult {
     std::vector<std::pair<std::string, std::vector<float>>> values;
     uint64_t instructions = 0;  // dispatched, summed over the tiles
     int tiles = 0;
+    /// With measure_time: the thread's CPU time inside the VM's runs, summed over the tiles.
+    double vm_seconds = 0;
+    VmProfile profile;  // with GridOptions::profile
     std::vector<std::string> warnings;  // the shader's (a texture that cannot be read), each once
 };
 

@@ -56,6 +56,15 @@ struct Vm::Impl {
     bool found_nonfinite = false;
     Vm::NonFinite nonfinite;
     void find_nonfinite(const vmi::Exec& x, uint32_t pc);
+    // Profiling (set_profiling): the counts, this run's ticks per pc, and what a call spent in
+    // the host's light shaders (left out of its instruction's time and of the run's CPU time).
+    bool profiling = false;
+    VmProfile prof;
+    std::vector<uint64_t> run_ticks;
+    uint64_t excluded_ticks = 0;      // during the instruction running now
+    uint64_t run_excluded_ticks = 0;  // during this run
+    template <bool Profile> bool run_loop(vmi::Exec& x, std::string& error);
+    void finish_profiled_run(int64_t start_cpu_ns, uint64_t start_read_ticks);
 
     float* reg(uint32_t r) { return arena.data() + offset[r]; }
     bool prepare(std::string& error);
@@ -67,7 +76,20 @@ namespace vmi {
 ShadingServices& services(Exec& x) { return *x.vm->services; }
 const float* deriv_global(Exec& x, int which) { return x.vm->deriv[which]; }
 const std::vector<LightValues>& grid_lights(Exec& x) {
-    if (!x.lights) x.lights = &x.vm->services->lights();
+    if (!x.lights) {
+        Vm::Impl& vm = *x.vm;
+        if (!vm.profiling) {
+            x.lights = &vm.services->lights();
+        } else {
+            // The light shaders are the host's work, not this shader's lines. Timed by the
+            // counter alone: a read of the CPU clock here would cost as much as a small light.
+            const uint64_t t0 = profile_ticks();
+            x.lights = &vm.services->lights();
+            const uint64_t spent = profile_ticks() - t0;
+            vm.excluded_ticks += spent;
+            vm.run_excluded_ticks += spent;
+        }
+    }
     return *x.lights;
 }
 const bc::Program& program(Exec& x) { return x.vm->prog; }
@@ -784,8 +806,118 @@ void Vm::set_check_nonfinite(bool on) { m_impl->check_nonfinite = on; }
 const Vm::NonFinite* Vm::first_nonfinite() const { return m_impl->found_nonfinite ? &m_impl->nonfinite : nullptr; }
 void Vm::clear_nonfinite() { m_impl->found_nonfinite = false; }
 
+void Vm::set_profiling(bool on) {
+    Impl& vm = *m_impl;
+    vm.profiling = on;
+    if (!on) return;
+    vm.prof = VmProfile{};
+    vm.prof.code.assign(vm.code.size(), InstrCost{});
+    vm.run_ticks.assign(vm.code.size(), 0);
+    profile_ns_per_tick();  // calibrated now, not inside the first run
+}
+bool Vm::profiling() const { return m_impl->profiling; }
+const VmProfile& Vm::profile() const { return m_impl->prof; }
+
+// The dispatch loop, compiled twice: without profiling it is the plain loop; with it, each
+// instruction that runs ends with one read of the time-stamp counter, and its time since the
+// previous read (less any light shaders it ran) goes to its pc.
+template <bool Profile> bool Vm::Impl::run_loop(Exec& x, std::string& error) {
+    const PInstr* pcode = code.data();
+    uint64_t done = 0;
+    const uint64_t limit = budget;
+    InstrCost* cost = Profile ? prof.code.data() : nullptr;
+    uint64_t* ticks = Profile ? run_ticks.data() : nullptr;
+    uint64_t last = Profile ? profile_ticks() : 0;
+    while (true) {
+        const PInstr& in = pcode[x.pc];
+        if (in.op == Op::END) break;
+        const uint32_t pc = x.pc++;  // a jump moves x.pc
+        if (++done > limit) {
+            auto [file, line] = prog.line_of(pc);
+            std::string where = file == UINT32_MAX ? "" : fmt::format(" at {}:{}", prog.str(file), line);
+            error = fmt::format("shader '{}' exceeded its instruction budget of {}{}", prog.str(prog.name), limit, where);
+            executed = done;
+            return false;
+        }
+        if constexpr (Profile) {
+            ++cost[pc].dispatches;
+            cost[pc].lanes += static_cast<uint64_t>(x.count);
+        }
+        if (x.count == 0 && !in.control) continue;
+        in.fn(x, in);
+        if constexpr (Profile) {
+            const uint64_t now = profile_ticks();
+            ticks[pc] += now - last - excluded_ticks;
+            excluded_ticks = 0;
+            last = now;
+        }
+        if (check_nonfinite && !found_nonfinite && !in.control) find_nonfinite(x, pc);
+        if (!x.error.empty()) {
+            auto [file, line] = prog.line_of(x.pc - 1);
+            std::string where = file == UINT32_MAX ? "" : fmt::format(" at {}:{}", prog.str(file), line);
+            error = fmt::format("shader '{}'{}: {}", prog.str(prog.name), where, x.error);
+            executed = done;
+            return false;
+        }
+    }
+    executed = done;
+    return true;
+}
+
+// Turns this run's ticks into CPU seconds per instruction. The counter runs in wall time, the
+// profile wants CPU time: where the run's ticks exceed its CPU time (less the lights') by more
+// than a little, the thread was descheduled. One gap lands inside one instruction's ticks, so it
+// is taken from the longest one if that can hold it; time lost more evenly (a hypervisor's steal)
+// scales the whole run. What the run's CPU time holds beyond its instructions is the entry and
+// exit, which also carries the two reads of the CPU clock (each a system call; half of each falls
+// outside the interval they measure, so that half is added from the counter).
+void Vm::Impl::finish_profiled_run(int64_t start_cpu_ns, uint64_t start_read_ticks) {
+    const uint64_t t0 = profile_ticks();
+    const int64_t end_cpu_ns = thread_cpu_ns();
+    const uint64_t end_read_ticks = profile_ticks() - t0;
+    const double ns_per_tick = profile_ns_per_tick();
+    const double cpu_ns = static_cast<double>(end_cpu_ns - start_cpu_ns) -
+                          static_cast<double>(run_excluded_ticks) * ns_per_tick;
+    uint64_t sum = 0, longest = 0;
+    size_t longest_pc = 0;
+    for (size_t pc = 0; pc < run_ticks.size(); ++pc) {
+        sum += run_ticks[pc];
+        if (run_ticks[pc] > longest) {
+            longest = run_ticks[pc];
+            longest_pc = pc;
+        }
+    }
+    const double wall_ns = static_cast<double>(sum) * ns_per_tick;
+    const double excess = wall_ns - cpu_ns;
+    double scale = ns_per_tick * 1e-9, cut = 0;
+    if (excess > 2000.0 + 0.02 * cpu_ns) {
+        if (static_cast<double>(longest) * ns_per_tick >= excess)
+            cut = excess * 1e-9;
+        else
+            scale *= cpu_ns > 0 ? cpu_ns / wall_ns : 0.0;
+    }
+    double total = 0;
+    for (size_t pc = 0; pc < run_ticks.size(); ++pc) {
+        if (run_ticks[pc] == 0) continue;
+        double s = static_cast<double>(run_ticks[pc]) * scale - (pc == longest_pc ? cut : 0.0);
+        s = std::max(s, 0.0);
+        prof.code[pc].seconds += s;
+        total += s;
+        run_ticks[pc] = 0;
+    }
+    const double reads_ns = 0.5 * static_cast<double>(start_read_ticks + end_read_ticks) * ns_per_tick;
+    prof.overhead_seconds += std::max(cpu_ns * 1e-9 - total, 0.0) + reads_ns * 1e-9;
+    ++prof.runs;
+    run_excluded_ticks = 0;
+    excluded_ticks = 0;
+}
+
 bool Vm::run(int width, int height, std::string& error, const uint8_t* active, uint32_t seed) {
     Impl& vm = *m_impl;
+    const bool profiling = vm.profiling;
+    const uint64_t before_read = profiling ? profile_ticks() : 0;
+    const int64_t start_cpu = profiling ? thread_cpu_ns() : 0;
+    const uint64_t start_read = profiling ? profile_ticks() - before_read : 0;
     if (width < 1 || height < 1 || width * height > N) {
         error = fmt::format("a grid of {}x{} points does not fit the VM's {} lanes", width, height, N);
         return false;
@@ -798,34 +930,10 @@ bool Vm::run(int width, int height, std::string& error, const uint8_t* active, u
     x.seed = seed;
     for (int i = 0; i < x.n; ++i) x.mask[i] = active ? (active[i] ? 1 : 0) : 1;
     x.recount();
-    const PInstr* code = vm.code.data();
-    uint64_t executed = 0;
-    const uint64_t budget = vm.budget;
-    while (true) {
-        const PInstr& in = code[x.pc];
-        if (in.op == Op::END) break;
-        ++x.pc;
-        if (++executed > budget) {
-            auto [file, line] = vm.prog.line_of(x.pc - 1);
-            std::string where = file == UINT32_MAX ? "" : fmt::format(" at {}:{}", vm.prog.str(file), line);
-            error = fmt::format("shader '{}' exceeded its instruction budget of {}{}", vm.prog.str(vm.prog.name), budget, where);
-            vm.executed = executed;
-            return false;
-        }
-        if (x.count == 0 && !in.control) continue;
-        const uint32_t pc = x.pc - 1;  // a jump moves x.pc
-        in.fn(x, in);
-        if (vm.check_nonfinite && !vm.found_nonfinite && !in.control) vm.find_nonfinite(x, pc);
-        if (!x.error.empty()) {
-            auto [file, line] = vm.prog.line_of(x.pc - 1);
-            std::string where = file == UINT32_MAX ? "" : fmt::format(" at {}:{}", vm.prog.str(file), line);
-            error = fmt::format("shader '{}'{}: {}", vm.prog.str(vm.prog.name), where, x.error);
-            vm.executed = executed;
-            return false;
-        }
-    }
-    vm.executed = executed;
-    return true;
+    if (!profiling) return vm.run_loop<false>(x, error);
+    const bool ok = vm.run_loop<true>(x, error);
+    vm.finish_profiled_run(start_cpu, start_read);
+    return ok;
 }
 
 }  // namespace mortar

@@ -10,6 +10,7 @@
 
 #include "runtime/bytecode.h"
 #include "runtime/noise.h"
+#include "runtime/profile.h"
 
 namespace mortar {
 
@@ -176,6 +177,15 @@ public:
     void set_check_nonfinite(bool on);
     const NonFinite* first_nonfinite() const;
     void clear_nonfinite();
+
+    /// Counts each instruction's dispatches, active lanes and CPU time, per pc, over the runs
+    /// that follow (off by default; off, the run loop has no profiling code at all). On, each
+    /// run reads the time-stamp counter once per instruction and the thread's CPU time four
+    /// times; time the thread spent descheduled, and the light shaders a lighting call runs,
+    /// are left out. Switching it on clears the counts.
+    void set_profiling(bool on);
+    bool profiling() const;
+    const VmProfile& profile() const;
 
     /// Warnings from the last runs (a texture that cannot be read, once per file and shader
     /// line), cleared by take_warnings.

@@ -21,7 +21,8 @@ add_executable(runtime_tests
   runtime/vm_test.cpp
   runtime/noise_test.cpp
   runtime/builtins_test.cpp
-  runtime/simd_test.cpp)
+  runtime/simd_test.cpp
+  runtime/profile_test.cpp)
 target_link_libraries(runtime_tests PRIVATE mortar_compiler mortar_runtime GTest::gtest GTest::gtest_main)
 target_compile_definitions(runtime_tests PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60)

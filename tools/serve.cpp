@@ -360,11 +360,28 @@ Compiled compile(const SourceName& file, const std::string& source, const std::v
 }
 
 // A render request after checking; `error` says what was wrong with it (a 400).
+// The per-line profile for the page's cost gutter: the lines of the page's text under its name,
+// an include's under its path, and the VM's entry and exit with file "" and line 0.
+json profile_json(const LineProfile& p, const SourceName& source) {
+    json lines = json::array();
+    for (const LineCost& l : p.lines) {
+        json builtins = json::array();
+        for (const BuiltinCost& b : l.builtins)
+            builtins.push_back({{"name", b.name}, {"share", l.seconds > 0 ? b.seconds / l.seconds : 0.0}});
+        lines.push_back({{"file", l.file.empty() ? "" : source.shown(l.file)}, {"line", l.line}, {"share", l.share},
+                         {"ms", 1e3 * l.seconds}, {"instructions", l.instructions}, {"lanes", l.lanes},
+                         {"builtins", builtins}});
+    }
+    return {{"ms", 1e3 * p.seconds}, {"grids", p.runs}, {"instructions", p.instructions}, {"lanes", p.lanes},
+            {"lines", lines}};
+}
+
 struct Request {
     std::string source;
     json params = json::object();
     render::Object object = render::Object::Sphere;
     int width = 256, height = 256, spp = 1;
+    bool profile = false;  // answer with the per-line profile, for the editor's cost gutter
 };
 
 bool int_field(const json& body, const char* name, int lo, int hi, int& out, std::string& error) {
@@ -425,6 +442,13 @@ bool parse_request(const std::string& body, Request& r, std::string& error) {
             }
         }
         r.params = p;
+    }
+    if (j.contains("profile")) {
+        if (!j["profile"].is_boolean()) {
+            error = "'profile' must be true or false";
+            return false;
+        }
+        r.profile = j["profile"].get<bool>();
     }
     if (j.contains("object")) {
         const json& o = j["object"];
@@ -583,6 +607,7 @@ public:
         opt.camera = m_camera;
         std::copy(m_background, m_background + 3, opt.background);
         opt.instruction_budget = ServeLimits::kInstructionBudget;
+        opt.profile = req.profile;
         std::mutex print_mutex;
         std::string printed;
         opt.print = [&](std::string_view text) {
@@ -642,6 +667,7 @@ public:
         out["samples"] = stats.samples;
         out["instructions_per_sample"] =
             stats.samples ? static_cast<double>(stats.instructions) / static_cast<double>(stats.samples) : 0.0;
+        if (req.profile) out["profile"] = profile_json(profile_by_line(surface.program, stats.profile), m_source_name);
         out["ok"] = true;
         out["ms"] = ms_since(t0);
         return out;

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     std::vector<float> camera, look_at, background;
     bool progress = false;
     float fov = 30.0f;
-    bool stats = false, check_nan = false;
+    bool stats = false, check_nan = false, profile = false;
     std::vector<float> crop;
     app.add_option("shader", shader, "the surface shader: a .sl or .slo file, or a shipped shader's name (default: brick)");
     app.add_option("-o,--output", output, "the image to write; the format follows the extension (default: NAME.png)");
@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
                                    "frame); the image keeps the full frame as its display window")
         ->expected(4)->type_name("X0 X1 Y0 Y1");
     app.add_flag("--stats", stats, "print the time spent compiling, shading and writing, and the VM's instructions per sample");
+    app.add_flag("--profile", profile, "print where the surface shader's time goes, per source line (its includes' "
+                                       "too), most expensive first: share of VM time, instructions, instructions x "
+                                       "lanes, the builtins that dominate each line");
     app.add_flag("--check-nan", check_nan, "trace the first NaN or infinity to the shader line and instruction that made it");
     app.add_option("-I", includes, "#include search path for a .sl file")->type_name("DIR")->allow_extra_args(false);
     std::string serve_port;
@@ -169,7 +172,7 @@ int main(int argc, char** argv) {
         for (size_t i = 0; i < look_at.size(); ++i) so.camera.look_at[i] = look_at[i];
         if (!background.empty()) so.background = std::array<float, 3>{background[0], background[1], background[2]};
         for (const char* flag : {"--output", "--object", "--res", "--spp", "--param", "--aov", "--crop", "--filter",
-                                 "--seed", "--noise", "--stats", "--check-nan", "--progress"})
+                                 "--seed", "--noise", "--stats", "--profile", "--check-nan", "--progress"})
             if (app.count(flag))
                 std::fprintf(stderr, "warning: --serve ignores %s (the page sets the object, the size, the samples "
                                      "and the parameters)\n", flag);
@@ -258,6 +261,7 @@ int main(int argc, char** argv) {
         opt.filter = filter == "gaussian" ? render::Filter::Gaussian : render::Filter::Box;
         noise::variant_from_name(noise_name, opt.noise);
         opt.check_nonfinite = check_nan;
+        opt.profile = profile;
         std::unique_ptr<TextureSource> textures = render::make_texture_source();
         opt.textures = textures.get();
         opt.environment = environment;
@@ -325,7 +329,17 @@ int main(int argc, char** argv) {
                         secs(t0, t1), secs(t1, t2), secs(t2, t3), samples, samples / st.shade_seconds / 1e6,
                         samples > 0 ? static_cast<double>(st.instructions) / samples : 0.0,
                         st.grids ? static_cast<double>(st.instructions) / static_cast<double>(st.grids) : 0.0);
+            std::printf("  surface shader: %.4f s of CPU time in the VM over %llu grids, %llu instructions (light "
+                        "shaders not counted)\n",
+                        st.surface_seconds, static_cast<unsigned long long>(st.grids),
+                        static_cast<unsigned long long>(st.instructions));
             std::printf("  %llu NaN or infinite samples\n", static_cast<unsigned long long>(st.nonfinite_samples));
+        }
+        if (profile) {
+            tools::SourceLines text;
+            std::string table = format_profile(profile_by_line(surface.program, st.profile),
+                                               [&](const std::string& f, uint32_t n) { return text.line(f, n); });
+            std::fputs(table.c_str(), stdout);
         }
         for (const std::string& w : st.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
         if (!st.first_nonfinite.empty()) std::fprintf(stderr, "slrender: first NaN or infinity: %s\n", st.first_nonfinite.c_str());

@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
     app.add_option("--noise", noise_name, "the noise behind noise(), snoise() and pnoise(): gradient, value, improved or simplex")
         ->check(CLI::IsMember({"gradient", "value", "improved", "simplex"}));
     app.add_option("-I", includes, "#include search path for a .sl file")->type_name("DIR")->allow_extra_args(false);
+    bool stats = false, profile = false;
+    app.add_flag("--stats", stats, "print the VM's instructions and its CPU time after the output");
+    app.add_flag("--profile", profile, "print where the shader's time goes, per source line (its includes' too), "
+                                       "most expensive first, after the output");
     std::string simd_target;
     mortar::tools::add_simd_option(app, simd_target);
     if (int status = mortar::tools::parse_command_line(app, argc, argv, file); status >= 0) return status;
@@ -80,6 +84,8 @@ int main(int argc, char** argv) {
     opt.tile_width = tile[0];
     opt.tile_height = tile[1];
     opt.instruction_budget = budget;
+    opt.profile = profile;
+    opt.measure_time = stats;
     for (const auto& p : params) {
         mortar::tools::ParamValue v;
         if (!mortar::tools::parse_param(prog, p, v, error)) {
@@ -114,6 +120,15 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "error: %s: %s\n", image[1].c_str(), error.c_str());
             return 1;
         }
+    }
+    if (stats)
+        std::printf("slrun: %.4f s of CPU time in the VM over %d grids, %llu instructions\n", result.vm_seconds,
+                    result.tiles, static_cast<unsigned long long>(result.instructions));
+    if (profile) {
+        mortar::tools::SourceLines lines;
+        std::string table = mortar::format_profile(mortar::profile_by_line(prog, result.profile),
+                                                   [&](const std::string& f, uint32_t n) { return lines.line(f, n); });
+        std::fputs(table.c_str(), stdout);
     }
     return 0;
 }

@@ -141,4 +141,23 @@ bool parse_param(const bc::Program& program, const std::string& setting, ParamVa
     return true;
 }
 
+std::string SourceLines::line(const std::string& file, uint32_t line) {
+    auto it = m_files.find(file);
+    if (it == m_files.end()) {
+        std::string text, why;
+        std::error_code ec;
+        std::filesystem::path path(file);
+        if (std::filesystem::is_regular_file(path, ec)) {
+            if (!read_file(file, text, why)) text.clear();
+        } else if (path.extension() == ".sl" && !path.has_parent_path()) {
+            if (const char* shipped = embedded_shader(path.stem().string())) text = shipped;
+        }
+        std::vector<std::string> lines;
+        std::stringstream ss(text);
+        for (std::string l; std::getline(ss, l);) lines.push_back(l);
+        it = m_files.emplace(file, std::move(lines)).first;
+    }
+    return line >= 1 && line <= it->second.size() ? it->second[line - 1] : std::string();
+}
+
 }  // namespace mortar::tools

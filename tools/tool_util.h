@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,5 +38,16 @@ struct ParamValue {
     bool is_string = false;
 };
 bool parse_param(const bc::Program& program, const std::string& setting, ParamValue& out, std::string& error);
+
+/// Lines of source files for the tools' listings (the profile's table): read once per file, or
+/// for a shipped shader compiled by name ("marble.sl", which is no file), its built-in text.
+class SourceLines {
+public:
+    /// The text of line `line` (from 1) of `file`, or empty if there is none.
+    std::string line(const std::string& file, uint32_t line);
+
+private:
+    std::map<std::string, std::vector<std::string>> m_files;
+};
 
 }  // namespace mortar::tools

@@ -439,8 +439,20 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     std::atomic<int64_t> surface_ns{0}, displacement_ns{0};  // RenderStats::surface_seconds, displacement_seconds
     auto t0 = std::chrono::steady_clock::now();
 
+    VmProfile profile;  // guarded by error_mutex
     auto work = [&]() {
         Worker w(view, o.object == Object::Sphere);
+        // The thread's profile joins the render's when the thread is done, however it ends.
+        struct JoinProfile {
+            const std::unique_ptr<Vm>& vm;
+            VmProfile& into;
+            std::mutex& mutex;
+            ~JoinProfile() {
+                if (!vm || !vm->profiling()) return;
+                std::lock_guard<std::mutex> lock(mutex);
+                into.merge(vm->profile());
+            }
+        } join_profile{w.surface, profile, error_mutex};
         std::string err;
         for (Services* s : {&w.surface_services, &w.light_services}) {
             s->m_noise = o.noise;
@@ -459,6 +471,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
             }
             w.surface->set_instruction_budget(o.instruction_budget);
             w.surface->set_check_nonfinite(o.check_nonfinite);
+            w.surface->set_profiling(o.profile);
         }
         if (o.displacement) {
             w.displacement = Vm::create(o.displacement->program, err, &w.surface_services);
@@ -825,6 +838,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     stats.print_dropped = print_dropped;
     stats.warnings = warnings;
     stats.first_nonfinite = first_nonfinite;
+    stats.profile = std::move(profile);
     if (!first_error.empty()) {
         error = first_error;
         return false;

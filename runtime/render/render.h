@@ -71,6 +71,8 @@ struct RenderOptions {
     bool check_nonfinite = false;
     /// The noise behind the shaders' noise(), snoise() and pnoise() (surface and lights).
     noise::Variant noise = noise::Variant::Gradient;
+    /// Profile the surface shader per instruction (RenderStats::profile, merged over the threads).
+    bool profile = false;
     /// Output varying parameters of the surface to write beside the colour, filtered like it.
     std::vector<std::string> aovs;
     /// Called after each finished tile with (tiles done, tiles in all), from worker threads.
@@ -99,6 +101,8 @@ struct RenderStats {
     /// With RenderOptions::check_nonfinite: the first instruction that wrote a NaN or an infinity
     /// (pixel, shader, source line, operands); empty if none did.
     std::string first_nonfinite;
+    /// With RenderOptions::profile: the surface shader's VMs' profiles, summed over the threads.
+    VmProfile profile;
 };
 
 /// A linear RGB image, rows top to bottom: the pixels of a window at (x, y) of a full frame.

@@ -432,6 +432,56 @@ TEST_F(Serve, TheApiAnswersOnlyWithTheTokenItPrinted) {
     EXPECT_NE(json::parse(res->body)["source"].get<std::string>().find("surface brick"), std::string::npos);
 }
 
+TEST_F(Serve, TheProfileComesOnlyWithTheTokenAndCountsTheEditorsLines) {
+    // The plane in an 8 x 8 image, one grid: from the default camera (0, 0, -4.7), fov 30 degrees,
+    // pixel column i looks at x = 4.7 tan(15) (2 (i + 0.5) / 8 - 1), inside [-1, 1] for columns
+    // 1 to 6, so 6 x 6 = 36 lanes run; line 5 is the body of a loop that runs four times.
+    const std::string src = "surface s()\n{\n    float i, x = 0;\n    for (i = 0; i < 4; i += 1)\n"
+                            "        x += noise(P * i);\n    Ci = x;\n}\n";
+    const json body = {{"source", src}, {"width", 8}, {"height", 8}, {"object", "plane"}, {"profile", true}};
+    // Without the token, or with a wrong one, no profile (nor anything else) comes back.
+    std::string wrong = s_server->token;
+    wrong[0] = wrong[0] == 'a' ? 'b' : 'a';
+    for (const httplib::Headers& h : {httplib::Headers{}, httplib::Headers{{"X-Mortar-Token", wrong}}}) {
+        auto res = client(false).Post("/api/render", h, body.dump(), "application/json");
+        ASSERT_TRUE(res);
+        EXPECT_EQ(res->status, 403);
+        EXPECT_EQ(res->body.find("profile"), std::string::npos) << res->body;
+        EXPECT_EQ(res->body.find("lines"), std::string::npos) << res->body;
+    }
+    int status = 0;
+    json a = render(body, &status);
+    ASSERT_EQ(status, 200);
+    ASSERT_TRUE(a["ok"].get<bool>()) << a.dump();
+    ASSERT_TRUE(a.contains("profile")) << a.dump();
+    const json& p = a["profile"];
+    double shares = 0;
+    const json* noise_line = nullptr;
+    for (const json& l : p["lines"]) {
+        shares += l["share"].get<double>();
+        if (l["file"] == a["file"] && l["line"] == 5) noise_line = &l;
+    }
+    EXPECT_NEAR(shares, 1.0, 1e-9);
+    ASSERT_NE(noise_line, nullptr) << p.dump();
+    // Line 5 is MULTF, CALL noise, ADD: 3 instructions, 4 times, over 36 lanes.
+    EXPECT_EQ(a["samples"], 36);
+    EXPECT_EQ((*noise_line)["instructions"], 12);
+    EXPECT_EQ((*noise_line)["lanes"], 12 * 36);
+    EXPECT_EQ((*noise_line)["builtins"][0]["name"], "noise");
+    EXPECT_EQ(p["grids"], 1);
+    // Without asking, there is no profile.
+    json plain = body;
+    plain.erase("profile");
+    json b = render(plain);
+    EXPECT_TRUE(b["ok"].get<bool>());
+    EXPECT_FALSE(b.contains("profile"));
+    // 'profile' must be a boolean.
+    json bad = body;
+    bad["profile"] = "yes";
+    render(bad, &status);
+    EXPECT_EQ(status, 400);
+}
+
 TEST_F(Serve, EachStartMakesANewToken) {
     Server other;
     other.start({});

@@ -13,7 +13,7 @@ function api(path, options = {}) {
     return r.json();
   });
 }
-const source = $("source"), gutter = $("gutter"), marksInner = $("marks-inner");
+const source = $("source"), gutter = $("gutter"), costs = $("costs"), marksInner = $("marks-inner");
 
 const state = {
   file: "shader.sl",
@@ -23,6 +23,7 @@ const state = {
   touched: {},         // NAME -> value the user set (the others keep the shader's default)
   asSlider: {},        // 0/1 floats the user switched from a checkbox to a slider
   diagnostics: [],
+  profile: null,       // the last render's per-line profile (its lines of the editor's file)
   seq: 0,              // requests sent
   shown: 0,            // the newest request whose answer is on screen
   inflight: 0, inflightStart: 0, pending: false,
@@ -56,6 +57,34 @@ function renderGutter() {
     frag.appendChild(div);
   }
   gutter.replaceChildren(frag);
+  syncScroll();
+}
+
+// The cost gutter: each line's share of the VM's time, as text and as a bar, from the last render
+// that profiled; the tooltip has the line's time, counts and builtins. Included files' lines are
+// summed in the timing line under the image.
+function renderCosts() {
+  const lines = source.value.split("\n").length;
+  const byLine = {};
+  const p = state.profile;
+  if (p) for (const l of p.lines) if (l.file === state.compiledAs && l.line) byLine[l.line] = l;
+  const frag = document.createDocumentFragment();
+  for (let i = 1; i <= lines + 1; i++) {
+    const div = document.createElement("div");
+    const l = byLine[i];
+    if (l) {
+      const pct = 100 * l.share;
+      div.textContent = pct >= 9.95 ? pct.toFixed(0) + "%" : pct >= 0.05 ? pct.toFixed(1) + "%" : "·";
+      div.style.setProperty("--share", Math.min(1, l.share * 2).toFixed(3));
+      div.className = "cost";
+      const builtins = l.builtins.slice(0, 3).map((b) => `${b.name} ${Math.round(100 * b.share)}%`).join(", ");
+      div.title = `line ${i}: ${pct.toFixed(1)}% of ${p.ms.toFixed(1)} ms in the VM, ${l.ms.toFixed(2)} ms; ` +
+        `${l.instructions} instructions, ${l.lanes} instructions × lanes` + (builtins ? `; ${builtins}` : "");
+    }
+    frag.appendChild(div);
+  }
+  costs.replaceChildren(frag);
+  costs.hidden = !$("profile").checked;
   syncScroll();
 }
 
@@ -99,6 +128,7 @@ function renderMarks() {
 
 function syncScroll() {
   gutter.scrollTop = source.scrollTop;
+  costs.scrollTop = source.scrollTop;
   marksInner.style.transform = `translateY(${-source.scrollTop}px)`;
   for (const sq of marksInner.querySelectorAll(".squiggle")) sq.style.marginLeft = -source.scrollLeft + "px";
 }
@@ -330,7 +360,7 @@ function send() {
   const res = +$("resolution").value;
   const body = {
     source: source.value, params: state.touched, object: $("object").value,
-    width: res, height: res, spp: +$("spp").value,
+    width: res, height: res, spp: +$("spp").value, profile: $("profile").checked,
   };
   api("api/render", { method: "POST", headers: { "Content-Type": "application/json" }, body: JSON.stringify(body) })
     .then((answer) => {
@@ -354,6 +384,8 @@ function apply(a, roundTrip) {
   renderDiagnostics();
   renderGutter();
   renderMarks();
+  if (a.ok || !a.compiled) state.profile = a.ok ? a.profile || null : state.profile;
+  renderCosts();
   const viewer = document.querySelector(".viewer");
   if (a.compiled) buildControls(a.params);
   if (a.ok) {
@@ -366,6 +398,10 @@ function apply(a, roundTrip) {
     const compile = a.compile_cached ? "compile cached" : `compile ${t(a.compile_ms)}`;
     $("timing").textContent = `${a.width}×${a.height}, ${a.spp} spp: ${compile} · ` +
       `render ${t(a.render_ms)} · png ${t(a.encode_ms)} · round trip ${t(roundTrip)} ms`;
+    if (a.profile) {
+      const inc = a.profile.lines.filter((l) => l.file && l.file !== state.compiledAs).reduce((s, l) => s + l.share, 0);
+      $("timing").textContent += ` · VM ${t(a.profile.ms)} ms` + (inc > 0 ? ` (${(100 * inc).toFixed(1)}% in included files)` : "");
+    }
     $("status").textContent = "rendered";
   } else {
     viewer.classList.toggle("stale", !!$("image").getAttribute("src"));
@@ -392,12 +428,14 @@ function loadSource(name, text) {
   $("filename").textContent = name;
   source.scrollTop = 0;
   state.diagnostics = [];
+  state.profile = null;
   renderGutter();
+  renderCosts();
   renderMarks();
   schedule(0);
 }
 
-source.addEventListener("input", () => { renderGutter(); schedule(150); });
+source.addEventListener("input", () => { renderGutter(); renderCosts(); schedule(150); });
 source.addEventListener("scroll", syncScroll);
 source.addEventListener("keydown", (e) => {
   if (e.key === "Tab" && !e.shiftKey && !e.ctrlKey && !e.metaKey && !e.altKey) {
@@ -408,7 +446,7 @@ source.addEventListener("keydown", (e) => {
     schedule(0);
   }
 });
-for (const id of ["object", "resolution", "spp"]) $(id).addEventListener("change", () => schedule(0));
+for (const id of ["object", "resolution", "spp", "profile"]) $(id).addEventListener("change", () => schedule(0));
 $("reset-all").addEventListener("click", () => { state.touched = {}; state.paramsKey = ""; buildControls(state.params); schedule(0); });
 $("download").addEventListener("click", () => {
   const a = document.createElement("a");
