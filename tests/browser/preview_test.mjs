@@ -127,6 +127,15 @@ try {
   check(await page.locator('.name.touched[data-param="scale"]').count() === 1, "the moved parameter is marked as set");
   const timing = await page.textContent("#timing");
   console.log(`     page says: ${timing}`);
+  // The cost gutter beside the line numbers: each line that ran carries its share of the time in
+  // the shader's lines, and the shares make 100% (each shown rounded; under 0.05% a dot). The
+  // brick has no includes; the VM's entry and exit is in the timing line.
+  const costs = await page.$$eval("#costs .cost", (ds) => ds.map((d) => ({ text: d.textContent, title: d.title })));
+  check(costs.length > 5, `the cost gutter marks the lines that ran (${costs.length})`);
+  check(/VM [\d.]+ ms, [\d.]+% of it entering and leaving/.test(timing), "the timing line gives the VM's time");
+  const total = costs.reduce((s, c) => s + (parseFloat(c.text) || 0), 0);
+  check(Math.abs(total - 100) < 0.5 + 0.05 * costs.length, `the gutter's shares add up to 100% (${total.toFixed(1)})`);
+  check(costs.some((c) => /instructions × lanes/.test(c.title)), "a cost's tooltip gives its instructions × lanes");
   if (shots) {
     mkdirSync(shots, { recursive: true });
     await page.screenshot({ path: path.join(shots, "preview.png") });

@@ -67,18 +67,23 @@ function renderCosts() {
   const lines = source.value.split("\n").length;
   const byLine = {};
   const p = state.profile;
+  // Shares of the time spent in lines: the VM's entry and exit (mostly the profile's own clock
+  // reads, a large part for a cheap shader) is left to the timing line.
+  let inLines = 1;
+  if (p) for (const l of p.lines) if (!l.file) inLines -= l.share;
   if (p) for (const l of p.lines) if (l.file === state.compiledAs && l.line) byLine[l.line] = l;
   const frag = document.createDocumentFragment();
   for (let i = 1; i <= lines + 1; i++) {
     const div = document.createElement("div");
     const l = byLine[i];
     if (l) {
-      const pct = 100 * l.share;
+      const pct = inLines > 0 ? 100 * l.share / inLines : 0;
       div.textContent = pct >= 9.95 ? pct.toFixed(0) + "%" : pct >= 0.05 ? pct.toFixed(1) + "%" : "·";
       div.style.setProperty("--share", Math.min(1, l.share * 2).toFixed(3));
       div.className = "cost";
       const builtins = l.builtins.slice(0, 3).map((b) => `${b.name} ${Math.round(100 * b.share)}%`).join(", ");
-      div.title = `line ${i}: ${pct.toFixed(1)}% of ${p.ms.toFixed(1)} ms in the VM, ${l.ms.toFixed(2)} ms; ` +
+      div.title = `line ${i}: ${l.ms.toFixed(3)} ms, ${pct.toFixed(1)}% of the shader's lines (${(100 * l.share).toFixed(1)}% of ` +
+        `${p.ms.toFixed(1)} ms in the VM); ` +
         `${l.instructions} instructions, ${l.lanes} instructions × lanes` + (builtins ? `; ${builtins}` : "");
     }
     frag.appendChild(div);
@@ -399,8 +404,11 @@ function apply(a, roundTrip) {
     $("timing").textContent = `${a.width}×${a.height}, ${a.spp} spp: ${compile} · ` +
       `render ${t(a.render_ms)} · png ${t(a.encode_ms)} · round trip ${t(roundTrip)} ms`;
     if (a.profile) {
-      const inc = a.profile.lines.filter((l) => l.file && l.file !== state.compiledAs).reduce((s, l) => s + l.share, 0);
-      $("timing").textContent += ` · VM ${t(a.profile.ms)} ms` + (inc > 0 ? ` (${(100 * inc).toFixed(1)}% in included files)` : "");
+      // What the gutter cannot show: included files' lines, and the VM's entry and exit (no line).
+      const sum = (keep) => a.profile.lines.filter(keep).reduce((s, l) => s + l.share, 0);
+      const inc = sum((l) => l.file && l.file !== state.compiledAs), outside = sum((l) => !l.file);
+      $("timing").textContent += ` · VM ${t(a.profile.ms)} ms, ${(100 * outside).toFixed(1)}% of it entering and leaving` +
+        (inc > 0 ? `; included files ${(100 * inc / (1 - outside)).toFixed(1)}% of the lines` : "");
     }
     $("status").textContent = "rendered";
   } else {
