@@ -62,7 +62,11 @@ struct Vm::Impl {
     VmProfile prof;
     std::vector<uint64_t> run_ticks;
     uint64_t excluded_ticks = 0;      // during the instruction running now
-    uint64_t run_excluded_ticks = 0;  // during this run
+    int64_t run_excluded_cpu_ns = 0;  // CPU time in the lights during this run
+    int run_excluded_reads = 0;       // CPU clock reads inside it that are the VM's
+    uint64_t min_read_ticks = UINT64_MAX;  // the cheapest read of the CPU clock seen
+    double read_ticks_sum = 0;             // and the reads that held no gap
+    uint64_t reads_counted = 0;
     template <bool Profile> bool run_loop(vmi::Exec& x, std::string& error);
     void finish_profiled_run(int64_t start_cpu_ns, uint64_t start_read_ticks);
 
@@ -81,13 +85,16 @@ const std::vector<LightValues>& grid_lights(Exec& x) {
         if (!vm.profiling) {
             x.lights = &vm.services->lights();
         } else {
-            // The light shaders are the host's work, not this shader's lines. Timed by the
-            // counter alone: a read of the CPU clock here would cost as much as a small light.
+            // The light shaders are the host's work, not this shader's lines: their ticks leave
+            // the calling instruction's, their CPU time the run's (read on the CPU clock, so
+            // that time descheduled while they ran is not taken twice).
             const uint64_t t0 = profile_ticks();
+            const int64_t c0 = thread_cpu_ns();
             x.lights = &vm.services->lights();
-            const uint64_t spent = profile_ticks() - t0;
-            vm.excluded_ticks += spent;
-            vm.run_excluded_ticks += spent;
+            const int64_t c1 = thread_cpu_ns();
+            vm.excluded_ticks += profile_ticks() - t0;
+            vm.run_excluded_cpu_ns += c1 - c0;
+            vm.run_excluded_reads += 1;  // half of each of the two reads is the VM's
         }
     }
     return *x.lights;
@@ -870,14 +877,23 @@ template <bool Profile> bool Vm::Impl::run_loop(Exec& x, std::string& error) {
 // is taken from the longest one if that can hold it; time lost more evenly (a hypervisor's steal)
 // scales the whole run. What the run's CPU time holds beyond its instructions is the entry and
 // exit, which also carries the two reads of the CPU clock (each a system call; half of each falls
-// outside the interval they measure, so that half is added from the counter).
+// outside the interval they measure, so one read's cost is added).
 void Vm::Impl::finish_profiled_run(int64_t start_cpu_ns, uint64_t start_read_ticks) {
     const uint64_t t0 = profile_ticks();
     const int64_t end_cpu_ns = thread_cpu_ns();
     const uint64_t end_read_ticks = profile_ticks() - t0;
     const double ns_per_tick = profile_ns_per_tick();
-    const double cpu_ns = static_cast<double>(end_cpu_ns - start_cpu_ns) -
-                          static_cast<double>(run_excluded_ticks) * ns_per_tick;
+    // A system call is where a descheduled thread resumes, so a read's ticks may hold a gap: the
+    // cost of a read is the mean of those under four times the cheapest seen.
+    for (uint64_t r : {start_read_ticks, end_read_ticks}) {
+        min_read_ticks = std::min(min_read_ticks, r);
+        if (r > 4 * min_read_ticks) continue;
+        read_ticks_sum += static_cast<double>(r);
+        ++reads_counted;
+    }
+    const double read_ns = reads_counted ? read_ticks_sum / static_cast<double>(reads_counted) * ns_per_tick : 0.0;
+    const double cpu_ns = static_cast<double>(end_cpu_ns - start_cpu_ns - run_excluded_cpu_ns) +
+                          read_ns * run_excluded_reads;
     uint64_t sum = 0, longest = 0;
     size_t longest_pc = 0;
     for (size_t pc = 0; pc < run_ticks.size(); ++pc) {
@@ -905,10 +921,11 @@ void Vm::Impl::finish_profiled_run(int64_t start_cpu_ns, uint64_t start_read_tic
         total += s;
         run_ticks[pc] = 0;
     }
-    const double reads_ns = 0.5 * static_cast<double>(start_read_ticks + end_read_ticks) * ns_per_tick;
-    prof.overhead_seconds += std::max(cpu_ns * 1e-9 - total, 0.0) + reads_ns * 1e-9;
+    // Half of each of the run's own two reads falls outside the interval they measure.
+    prof.overhead_seconds += std::max(cpu_ns * 1e-9 - total, 0.0) + read_ns * 1e-9;
     ++prof.runs;
-    run_excluded_ticks = 0;
+    run_excluded_cpu_ns = 0;
+    run_excluded_reads = 0;
     excluded_ticks = 0;
 }
 

@@ -45,6 +45,8 @@ target_compile_definitions(tools_tests PRIVATE
 add_dependencies(tools_tests slc slinfo slrun slrender)
 # --help, --version, exit statuses and which stream gets what, for every program in tools/.
 target_sources(tools_tests PRIVATE tools/cli_test.cpp)
+# slrun --profile and slrender --profile against hand counts and --stats.
+target_sources(tools_tests PRIVATE tools/profile_cli_test.cpp)
 # slrender without OpenImageIO until a texture or a format needs its plugin.
 target_sources(tools_tests PRIVATE tools/plugin_test.cpp)
 add_dependencies(tools_tests mortar_oiio)

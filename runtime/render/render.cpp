@@ -4,6 +4,7 @@
 #include "runtime/render/render.h"
 
 #include <algorithm>
+#include <array>
 #include <functional>
 #include <atomic>
 #include <chrono>
@@ -49,6 +50,21 @@ std::chrono::nanoseconds thread_cpu_time() {
     timespec ts{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return std::chrono::seconds(ts.tv_sec) + std::chrono::nanoseconds(ts.tv_nsec);
+}
+
+// What one thread_cpu_time() costs in CPU time (a system call: about 3 us in a VM): the median
+// step between consecutive reads. An interval timed with two reads holds half of each, and so
+// does the light time taken out of the surface's, so each leaves one read's cost behind.
+std::chrono::nanoseconds cpu_read_cost() {
+    std::array<std::chrono::nanoseconds, 15> steps;
+    std::chrono::nanoseconds last = thread_cpu_time();
+    for (auto& step : steps) {
+        std::chrono::nanoseconds now = thread_cpu_time();
+        step = now - last;
+        last = now;
+    }
+    std::nth_element(steps.begin(), steps.begin() + 7, steps.end());
+    return steps[7];
 }
 
 struct View {
@@ -437,6 +453,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     uint64_t printed = 0, print_dropped = 0;  // guarded by error_mutex
     std::vector<std::string> warnings;        // guarded by error_mutex
     std::atomic<int64_t> surface_ns{0}, displacement_ns{0};  // RenderStats::surface_seconds, displacement_seconds
+    const std::chrono::nanoseconds read_cost = cpu_read_cost();
     auto t0 = std::chrono::steady_clock::now();
 
     VmProfile profile;  // guarded by error_mutex
@@ -670,7 +687,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                     w.surface_services.m_light_runner = [&]() -> std::string {
                         auto lights_start = thread_cpu_time();
                         std::string lights_error = run_lights();
-                        light_time += thread_cpu_time() - lights_start;
+                        light_time += thread_cpu_time() - lights_start + read_cost;
                         return lights_error;
                     };
                     auto surface_start = thread_cpu_time();
@@ -703,7 +720,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                         g.services = &w.surface_services;
                         (*native)(g);
                     }
-                    surface_ns += (thread_cpu_time() - surface_start - light_time).count();
+                    surface_ns += std::max<int64_t>((thread_cpu_time() - surface_start - light_time - read_cost).count(), 0);
                     if (!w.surface_services.m_light_error.empty()) {
                         std::lock_guard<std::mutex> lock(error_mutex);
                         if (first_error.empty()) first_error = w.surface_services.m_light_error;
