@@ -105,7 +105,8 @@ LineProfile profile_by_line(const bc::Program& program, const VmProfile& profile
         }
     }
     if (profile.overhead_seconds > 0 || profile.runs > 0) {
-        size_t r = row_for(UINT32_MAX, 0);
+        size_t r = row_for(UINT32_MAX, UINT32_MAX);  // no line table entry has this key
+        out.lines[r].entry_exit = true;
         out.lines[r].seconds += profile.overhead_seconds;
     }
     for (size_t r = 0; r < out.lines.size(); ++r) {
@@ -136,7 +137,7 @@ std::string format_profile(const LineProfile& p,
     const size_t shown = max_lines == 0 ? p.lines.size() : std::min(max_lines, p.lines.size());
     for (size_t i = 0; i < shown; ++i) {
         const LineCost& l = p.lines[i];
-        where[i] = l.file.empty() ? "(VM entry and exit)" : fmt::format("{}:{}", l.file, l.line);
+        where[i] = l.entry_exit ? "(VM entry and exit)" : l.file.empty() ? "(no source line)" : fmt::format("{}:{}", l.file, l.line);
         width = std::max(width, where[i].size());
     }
     out += fmt::format("  {:>6}  {:>9}  {:>10}  {:>14}  {:<{}}  {}\n", "share", "time (ms)", "instrs", "instrs x lanes",

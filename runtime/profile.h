@@ -60,8 +60,9 @@ struct BuiltinCost {
 
 /// One source line's cost.
 struct LineCost {
-    std::string file;  // the path the compiler recorded; empty (with line 0) for the VM's own entry and exit
+    std::string file;  // the path the compiler recorded; empty (with line 0) for code without one
     uint32_t line = 0;
+    bool entry_exit = false;  // the row of the VM's own entry and exit (no instructions)
     double seconds = 0;
     double share = 0;  // of the profile's seconds, 0..1
     uint64_t instructions = 0;  // dispatches

@@ -854,7 +854,9 @@ template <bool Profile> bool Vm::Impl::run_loop(Exec& x, std::string& error) {
         in.fn(x, in);
         if constexpr (Profile) {
             const uint64_t now = profile_ticks();
-            ticks[pc] += now - last - excluded_ticks;
+            // Signed: a counter read on another core may lag the previous read by a little.
+            const int64_t spent = static_cast<int64_t>(now - last - excluded_ticks);
+            ticks[pc] += spent > 0 ? static_cast<uint64_t>(spent) : 0;
             excluded_ticks = 0;
             last = now;
         }
