@@ -11,6 +11,7 @@ add_library(mortar_runtime STATIC
   kernels.cpp
   grid.cpp
   camera_spaces.cpp
+  profile.cpp
   simd.cpp
   simd_noise.cpp)
 target_include_directories(mortar_runtime PUBLIC ${PROJECT_SOURCE_DIR})

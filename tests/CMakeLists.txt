@@ -24,7 +24,8 @@ add_executable(runtime_tests
   runtime/builtins_test.cpp
   runtime/footprint_test.cpp
   runtime/simd_test.cpp
-  runtime/lane_loops_test.cpp)
+  runtime/lane_loops_test.cpp
+  runtime/profile_test.cpp)
 target_link_libraries(runtime_tests PRIVATE mortar_compiler mortar_runtime GTest::gtest GTest::gtest_main)
 target_compile_definitions(runtime_tests PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60)
@@ -47,6 +48,8 @@ target_compile_definitions(tools_tests PRIVATE
 add_dependencies(tools_tests slc slinfo slrun slrender)
 # --help, --version, exit statuses and which stream gets what, for every program in tools/.
 target_sources(tools_tests PRIVATE tools/cli_test.cpp)
+# slrun --profile and slrender --profile against hand counts and --stats.
+target_sources(tools_tests PRIVATE tools/profile_cli_test.cpp)
 # slrender without OpenImageIO until a texture or a format needs its plugin.
 target_sources(tools_tests PRIVATE tools/plugin_test.cpp tools/shadowmap_cli_test.cpp)
 add_dependencies(tools_tests mortar_oiio)
