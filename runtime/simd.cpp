@@ -51,13 +51,27 @@ int best_target() {
     return best;
 }
 
-std::atomic<int> g_target{-1};  // -1: not chosen yet, so the best
+std::atomic<int> g_target{-1};  // -1: not chosen yet, so the default
+
+// Before any use_target(): MORTAR_SIMD's target when it names one this machine runs (so a test
+// binary runs whole on a chosen target), else the best. The tools check the variable themselves
+// and refuse a bad value (use_target_from_environment).
+int default_target() {
+    static const int chosen = [] {
+        const char* env = std::getenv("MORTAR_SIMD");
+        if (env)
+            for (int t = 0; t < kTargets; ++t)
+                if (std::string_view(env) == kNames[t] && machine_has(t)) return t;
+        return best_target();
+    }();
+    return chosen;
+}
 
 }  // namespace
 
 int target_index() noexcept {
     int t = g_target.load(std::memory_order_relaxed);
-    return t >= 0 ? t : best_target();
+    return t >= 0 ? t : default_target();
 }
 
 std::vector<std::string> available_targets() {

@@ -132,3 +132,14 @@ add_test(NAME Install.ExampleBuildsAgainstTheInstalledPackage
          COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CXX_COMPILER} "$<$<BOOL:${MORTAR_SANITIZE}>:-fsanitize=address,undefined>")
 set_tests_properties(Install.ExampleBuildsAgainstTheInstalledPackage PROPERTIES TIMEOUT 300)
+
+# The conformance and stability suites once more, whole, on each SIMD target below the best
+# (MORTAR_SIMD sets a process's default target; one the machine lacks falls back to the best).
+foreach(simd_target scalar sse4 avx2)
+  add_test(NAME conformance_on_${simd_target} COMMAND conformance_tests)
+  add_test(NAME stability_on_${simd_target} COMMAND stability_tests)
+  set_tests_properties(conformance_on_${simd_target} stability_on_${simd_target}
+                       PROPERTIES ENVIRONMENT MORTAR_SIMD=${simd_target})
+endforeach()
+add_test(NAME simd_default_from_environment COMMAND runtime_tests --gtest_filter=Simd.TheDefaultTargetIsMortarSimdsOrTheBest)
+set_tests_properties(simd_default_from_environment PROPERTIES ENVIRONMENT MORTAR_SIMD=sse4)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -81,6 +82,17 @@ TEST(Simd, TheMachineHasTheScalarTargetAndBestIsTheLastListed) {
         ASSERT_TRUE(mortar::simd::use_target(t, error)) << error;
         EXPECT_EQ(mortar::simd::current_target(), t);
     }
+}
+
+// A process that never calls use_target() runs on MORTAR_SIMD's target when it names one the machine
+// has, else on the best (ctest runs each test in a process of its own; tests/CMakeLists.txt also
+// runs this one with MORTAR_SIMD=sse4, and the conformance and stability suites on each target).
+TEST(Simd, TheDefaultTargetIsMortarSimdsOrTheBest) {
+    const std::vector<std::string> targets = mortar::simd::available_targets();
+    const char* env = std::getenv("MORTAR_SIMD");
+    std::string expected = targets.back();
+    if (env && std::find(targets.begin(), targets.end(), std::string(env)) != targets.end()) expected = env;
+    EXPECT_EQ(mortar::simd::current_target(), expected);
 }
 
 TEST(Simd, AnUnknownOrUnavailableTargetIsRefusedWithWhatTheMachineHas) {
