@@ -11,6 +11,7 @@
 #include "runtime/render/render.h"
 #include "runtime/simd.h"
 #include "tests/render/render_util.h"
+#include "tests/runtime/simd_test_util.h"
 
 using namespace mortar;
 
@@ -18,12 +19,7 @@ namespace {
 
 const std::string kShaders = std::string(MORTAR_SOURCE_DIR) + "/shaders";
 
-struct TargetScope {
-    ~TargetScope() {
-        std::string error;
-        simd::use_target("best", error);
-    }
-};
+using mortar::test::TargetScope;
 
 // The shipped surface shaders, classic ones included.
 std::vector<std::string> surface_shaders() {

@@ -19,25 +19,16 @@
 #include "runtime/rsl_math.h"
 #include "runtime/simd.h"
 #include "runtime/vm.h"
+#include "tests/runtime/simd_test_util.h"
 
 namespace {
+
+using mortar::test::bits;
+using mortar::test::TargetScope;
 
 namespace rsl = mortar::rsl;
 using mortar::kGridSize;
 using Vec3 = rsl::Vec3;
-
-uint32_t bits(float f) {
-    uint32_t b;
-    std::memcpy(&b, &f, sizeof b);
-    return b;
-}
-
-struct TargetScope {
-    ~TargetScope() {
-        std::string error;
-        mortar::simd::use_target("best", error);
-    }
-};
 
 // Per-lane operands: special values first, then random magnitudes of both signs.
 std::vector<float> operands(uint32_t seed) {

@@ -18,24 +18,14 @@
 #include "runtime/grid.h"
 #include "runtime/noise.h"
 #include "runtime/simd.h"
+#include "tests/runtime/simd_test_util.h"
 
 namespace {
 
+using mortar::test::bits;
+using mortar::test::TargetScope;
+
 using mortar::simd::Coords;
-
-uint32_t bits(float f) {
-    uint32_t b;
-    std::memcpy(&b, &f, sizeof b);
-    return b;
-}
-
-// Restores the best target when a test leaves.
-struct TargetScope {
-    ~TargetScope() {
-        std::string error;
-        mortar::simd::use_target("best", error);
-    }
-};
 
 // Coordinates that reach every path of the lattice arithmetic: small and large magnitudes, both
 // signs, whole numbers and their neighbours, signed zeros, the float limits, NaN and infinities.
