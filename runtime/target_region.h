@@ -23,4 +23,9 @@
 /// The sets, in the order of simd_internal.h's targets 1..3 (target 0 is the baseline build).
 #define MORTAR_SET_SSE4 "sse4.2"
 #define MORTAR_SET_AVX2 "avx2"
+#if defined(__clang__)
+// clang takes no vector-width preference in a target attribute (GCC's build is the one measured).
+#define MORTAR_SET_AVX512 "avx512f,avx512vl,avx512bw,avx512dq"
+#else
 #define MORTAR_SET_AVX512 "avx512f,avx512vl,avx512bw,avx512dq,prefer-vector-width=512"
+#endif
