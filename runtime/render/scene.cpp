@@ -106,7 +106,7 @@ Vec3 cone_direction(int k, int count, float cone, uint32_t seed) {
 }
 
 SceneQueries::SceneQueries(const Scene& scene, const rsl::Mat4& camera_from_world, ShadowMaps* maps, Sky sky)
-    : m_scene(scene), m_camera_from_world(camera_from_world), m_world_from_camera(rsl::inverse(camera_from_world)),
+    : m_scene(scene), m_world_from_camera(rsl::inverse(camera_from_world)),
       m_maps(maps), m_sky(std::move(sky)) {}
 
 bool SceneQueries::shadow(std::string_view name, const ShadowOptions& o, int n, const ShadowLookup* at, float* out,

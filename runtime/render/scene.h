@@ -90,7 +90,7 @@ public:
 
 private:
     const Scene& m_scene;
-    rsl::Mat4 m_camera_from_world, m_world_from_camera;
+    rsl::Mat4 m_world_from_camera;
     ShadowMaps* m_maps;
     Sky m_sky;
 };
