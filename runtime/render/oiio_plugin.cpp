@@ -18,17 +18,23 @@ namespace mortar::render {
 
 namespace {
 
+// `path` opened for reading, or null with OpenImageIO's reason in `error`.
+OIIO::ImageInput::unique_ptr open_input(const std::string& path, std::string& error) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        error = OIIO::geterror();
+        if (error.empty()) error = "cannot open it";
+    }
+    return in;
+}
+
 // A face (or cross) image's pixels as floats, as the texture system returns them: 8-bit values
 // scaled to [0, 1], no colour conversion, so a cube map and a lat-long map made from the same
 // file type read alike.
 bool read_pixels(const std::string& path, int& width, int& height, int& channels, std::vector<float>& pixels,
                  std::string& error) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        error = OIIO::geterror();
-        if (error.empty()) error = "cannot open it";
-        return false;
-    }
+    auto in = open_input(path, error);
+    if (!in) return false;
     const OIIO::ImageSpec& spec = in->spec();
     width = spec.width;
     height = spec.height;
@@ -56,12 +62,8 @@ bool read_pixels(const std::string& path, int& width, int& height, int& channels
 
 // A shadow map: one channel of depths and the light's two matrices.
 bool read_depth_map(const std::string& path, DepthMap& out, std::string& error) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        error = OIIO::geterror();
-        if (error.empty()) error = "cannot open it";
-        return false;
-    }
+    auto in = open_input(path, error);
+    if (!in) return false;
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
         error = "it holds no pixels";
