@@ -31,9 +31,13 @@ target_link_libraries(mortar_render PUBLIC Threads::Threads)
 # load in milliseconds; everything that needs OpenImageIO (texture maps, other formats) is in the
 # plugin below, which image_io opens with dlopen only when it is needed.
 find_package(PNG REQUIRED)
+# OpenEXR's core (C) library lays out the file; libdeflate compresses its chunks.
 find_package(OpenEXR 3 REQUIRED CONFIG)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET GLOBAL libdeflate)
 add_library(mortar_image STATIC render/image_io.cpp render/cube_map.cpp)
-target_link_libraries(mortar_image PUBLIC mortar_render PRIVATE PNG::PNG OpenEXR::OpenEXR ${CMAKE_DL_LIBS})
+target_link_libraries(mortar_image PUBLIC mortar_render
+                      PRIVATE PNG::PNG OpenEXR::OpenEXRCore PkgConfig::LIBDEFLATE ${CMAKE_DL_LIBS})
 # Where the plugin is from the programs' folder, in the install (and in the build tree: bin/, lib/).
 file(RELATIVE_PATH MORTAR_LIB_FROM_BIN /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
 target_compile_definitions(mortar_image PRIVATE MORTAR_LIB_FROM_BIN="${MORTAR_LIB_FROM_BIN}")

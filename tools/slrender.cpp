@@ -382,7 +382,7 @@ int main(int argc, char** argv) {
             return 1;
         }
         auto t2 = std::chrono::steady_clock::now();
-        auto write = [&](const std::string& file, std::string& e) { return render::write_image(file, image, e); };
+        auto write = [&](const std::string& file, std::string& e) { return render::write_image(file, image, e, threads); };
         if (!tools::write_unless_interrupted(output, write, "slrender", untouched, error)) {
             std::fprintf(stderr, "error: %s: %s\n", output.c_str(), error.c_str());
             return 1;

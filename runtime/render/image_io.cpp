@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <condition_variable>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -18,13 +19,9 @@
 #include <random>
 #include <thread>
 
-#include <ImfChannelList.h>
-#include <ImfFrameBuffer.h>
-#include <ImfHeader.h>
-#include <ImfOutputFile.h>
-#include <ImfStringAttribute.h>
-#include <ImfThreading.h>
 #include <fmt/format.h>
+#include <libdeflate.h>
+#include <openexr.h>
 #include <png.h>
 
 #include "runtime/render/image_io_plugin.h"
@@ -277,50 +274,231 @@ bool write_png_file(const std::string& path, const Image& image, std::string& er
 
 // Linear float channels, ZIP-compressed in 16-line chunks, with the data window at the crop, the
 // display window at the full frame and the time of writing (capDate), as OpenImageIO wrote them.
-// OpenEXR reads the pixels straight from the image (no copy) and compresses the chunks on its
-// thread pool.
-bool write_exr(const std::string& path, const Image& image, std::string& error) {
-    namespace Imf = OPENEXR_IMF_NAMESPACE;
+// The file is laid out by OpenEXR's core library (header, chunk table, chunks in order); the chunks
+// are packed and compressed here, on `threads` workers, with libdeflate instead of OpenEXR's zlib:
+// at level 1 it deflates rendered floats about three times as fast as zlib at level 1, to the same
+// size (measured on the marble at 4096x4096: 2.02 to 1 either way).
+
+constexpr int kExrLinesPerChunk = 16;  // what ZIP compression means in OpenEXR (ZIPS is 1 line)
+constexpr int kDeflateLevel = 1;
+
+// One chunk of a ZIP-compressed scanline part: its lines packed as the file stores them (line by
+// line, each channel's run of floats in the channel list's order), the bytes split into even and odd
+// halves, each byte replaced by its difference from the previous one plus 128, and that deflated in
+// a zlib stream (OpenEXR's ImfZip). A chunk the compression would not shrink is stored packed, which
+// readers recognise by its size.
+class ExrChunkCoder {
+public:
+    ExrChunkCoder() : m_deflate(libdeflate_alloc_compressor(kDeflateLevel)) {}
+    ~ExrChunkCoder() { libdeflate_free_compressor(m_deflate); }
+    ExrChunkCoder(const ExrChunkCoder&) = delete;
+    ExrChunkCoder& operator=(const ExrChunkCoder&) = delete;
+    bool ready() const { return m_deflate != nullptr; }
+
+    // Encodes lines [y0, y0 + lines) of an image `width` pixels wide into `out`: channel c's first
+    // value is at sources[c], its values strides[c] floats apart (so a line is width * strides[c]).
+    void encode(const std::vector<const float*>& sources, const std::vector<size_t>& strides, size_t width, int y0,
+                int lines, std::vector<unsigned char>& out) {
+        const size_t values = static_cast<size_t>(lines) * sources.size() * width, n = values * sizeof(float);
+        // The split straight from the floats: bytes 0 and 2 of the k-th value are the even half's
+        // 2k and 2k + 1, bytes 1 and 3 the odd half's (so each half is a run of 16-bit words).
+        m_split.resize(n);
+        m_delta.resize(n);
+        uint16_t* even = reinterpret_cast<uint16_t*>(m_split.data());
+        uint16_t* odd = even + values;
+        size_t k = 0;
+        for_each_line(sources, strides, width, y0, lines, [&](const float* from, size_t stride) {
+            for (size_t x = 0; x < width; ++x, ++k) {
+                const uint32_t u = std::bit_cast<uint32_t>(from[x * stride]);
+                even[k] = static_cast<uint16_t>((u & 0xFFu) | ((u >> 8) & 0xFF00u));
+                odd[k] = static_cast<uint16_t>(((u >> 8) & 0xFFu) | ((u >> 16) & 0xFF00u));
+            }
+        });
+        const unsigned char* split = m_split.data();
+        unsigned char* delta = m_delta.data();
+        delta[0] = split[0];
+        for (size_t i = 1; i < n; ++i) delta[i] = static_cast<unsigned char>(split[i] - split[i - 1] + 128);
+        out.resize(n);
+        // Room for one byte less than the lines themselves: a stream that does not fit is not worth it.
+        size_t size = libdeflate_zlib_compress(m_deflate, delta, n, out.data(), n - 1);
+        if (size > 0) {
+            out.resize(size);
+            return;
+        }
+        unsigned char* to = out.data();
+        for_each_line(sources, strides, width, y0, lines, [&](const float* from, size_t stride) {
+            for (size_t x = 0; x < width; ++x, to += sizeof(float)) std::memcpy(to, from + x * stride, sizeof(float));
+        });
+    }
+
+private:
+    // Calls f(first value, stride) for each channel of each line, in the file's order.
+    template <typename F>
+    static void for_each_line(const std::vector<const float*>& sources, const std::vector<size_t>& strides, size_t width,
+                              int y0, int lines, F&& f) {
+        for (int y = y0; y < y0 + lines; ++y)
+            for (size_t c = 0; c < sources.size(); ++c)
+                f(sources[c] + static_cast<size_t>(y) * width * strides[c], strides[c]);
+    }
+
+    libdeflate_compressor* m_deflate;
+    std::vector<unsigned char> m_split, m_delta;
+};
+
+// OpenEXR's core library reports errors through a callback; the context carries where to put them.
+void exr_error_to_string(exr_const_context_t ctx, exr_result_t code, const char* message) {
+    void* user = nullptr;
+    if (exr_get_user_data(ctx, &user) == EXR_ERR_SUCCESS && user) {
+        auto* error = static_cast<std::string*>(user);
+        if (error->empty()) *error = message ? message : exr_get_default_error_message(code);
+    }
+}
+
+bool write_exr(const std::string& path, const Image& image, int threads, std::string& error) {
+    static_assert(std::endian::native == std::endian::little, "OpenEXR stores little-endian floats");
     const int full_w = image.full_width ? image.full_width : image.width;
     const int full_h = image.full_height ? image.full_height : image.height;
-    const IMATH_NAMESPACE::Box2i display({0, 0}, {full_w - 1, full_h - 1});
-    const IMATH_NAMESPACE::Box2i data({image.x, image.y}, {image.x + image.width - 1, image.y + image.height - 1});
-    Imf::Header header(display, data);
-    header.compression() = Imf::ZIP_COMPRESSION;
-    // zlib's fastest level: on rendered floats the file is 0.2% larger than at OpenEXR's default
-    // (4), and the compression, most of the write, takes a fifth less time.
-    header.zipCompressionLevel() = 1;
+    std::string why;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = exr_error_to_string;
+    init.user_data = &why;
+    exr_context_t ctx = nullptr;
+    auto fail = [&](const char* what) {
+        error = fmt::format("cannot write the OpenEXR file: {}{}", what, why.empty() ? "" : ": " + why);
+        if (ctx) exr_finish(&ctx);  // EXR_WRITE_FILE_DIRECTLY: removes the half-written file
+        return false;
+    };
+    if (exr_start_write(&ctx, path.c_str(), EXR_WRITE_FILE_DIRECTLY, &init) != EXR_ERR_SUCCESS) {
+        ctx = nullptr;
+        return fail("cannot create it");
+    }
+    int part = 0;
+    const exr_attr_box2i_t display{{0, 0}, {full_w - 1, full_h - 1}};
+    const exr_attr_box2i_t data{{image.x, image.y}, {image.x + image.width - 1, image.y + image.height - 1}};
+    const exr_attr_v2f_t centre{0.0f, 0.0f};
+    if (exr_add_part(ctx, "", EXR_STORAGE_SCANLINE, &part) != EXR_ERR_SUCCESS ||
+        exr_initialize_required_attr(ctx, part, &display, &data, 1.0f, &centre, 1.0f, EXR_LINEORDER_INCREASING_Y,
+                                     EXR_COMPRESSION_ZIP) != EXR_ERR_SUCCESS)
+        return fail("header");
+    const size_t w = static_cast<size_t>(image.width), naov = image.aov_names.size();
+    // Each channel's first value and its stride; the file lists channels sorted by name.
+    struct Source {
+        std::string name;
+        const float* first;
+        size_t stride;
+    };
+    std::vector<Source> channels;
+    const char* names[3] = {"R", "G", "B"};
+    for (size_t c = 0; c < 3; ++c) channels.push_back({names[c], image.rgb.data() + c, 3});
+    for (size_t a = 0; a < naov; ++a) channels.push_back({image.aov_names[a], image.aov.data() + a, naov});
+    for (const Source& s : channels)
+        if (exr_add_channel(ctx, part, s.name.c_str(), EXR_PIXEL_FLOAT, EXR_PERCEPTUALLY_LINEAR, 1, 1) != EXR_ERR_SUCCESS)
+            return fail("channel list");
+    const exr_attr_chlist_t* listed = nullptr;
+    if (exr_get_channels(ctx, part, &listed) != EXR_ERR_SUCCESS || static_cast<size_t>(listed->num_channels) != channels.size())
+        return fail("channel list");
+    std::vector<const float*> sources;
+    std::vector<size_t> strides;
+    for (int k = 0; k < listed->num_channels; ++k) {
+        std::string_view name(listed->entries[k].name.str, static_cast<size_t>(listed->entries[k].name.length));
+        auto it = std::find_if(channels.begin(), channels.end(), [&](const Source& s) { return s.name == name; });
+        if (it == channels.end()) return fail("channel list");
+        sources.push_back(it->first);
+        strides.push_back(it->stride);
+    }
     std::time_t now = std::time(nullptr);
     std::tm local{};
     char date[32];
-    if (localtime_r(&now, &local) && std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local))
-        header.insert("capDate", Imf::StringAttribute(date));
-    Imf::FrameBuffer frame;
-    const size_t w = static_cast<size_t>(image.width), naov = image.aov_names.size();
-    const char* names[3] = {"R", "G", "B"};
-    for (size_t c = 0; c < 3; ++c) {
-        header.channels().insert(names[c], Imf::Channel(Imf::FLOAT));
-        frame.insert(names[c], Imf::Slice::Make(Imf::FLOAT, image.rgb.data() + c, data, 3 * sizeof(float),
-                                                 3 * sizeof(float) * w));
+    if (localtime_r(&now, &local) && std::strftime(date, sizeof date, "%Y:%m:%d %H:%M:%S", &local) &&
+        exr_attr_set_string(ctx, part, "capDate", date) != EXR_ERR_SUCCESS)
+        return fail("header");
+    if (exr_write_header(ctx) != EXR_ERR_SUCCESS) return fail("header");
+
+    // Chunks are compressed on the workers into a ring of slots, two per worker, and written in
+    // order by this thread as each one's turn comes, so memory holds a few chunks, not a copy.
+    const int chunks = (image.height + kExrLinesPerChunk - 1) / kExrLinesPerChunk;
+    if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int workers = std::clamp(threads, 1, std::max(1, chunks));
+    auto encode_chunk = [&](ExrChunkCoder& coder, int chunk, std::vector<unsigned char>& out) {
+        const int y0 = chunk * kExrLinesPerChunk;
+        coder.encode(sources, strides, w, y0, std::min(kExrLinesPerChunk, image.height - y0), out);
+    };
+    bool ok = true;
+    auto write_chunk = [&](int chunk, const std::vector<unsigned char>& bytes) {
+        if (exr_write_scanline_chunk(ctx, part, image.y + chunk * kExrLinesPerChunk, bytes.data(), bytes.size()) !=
+            EXR_ERR_SUCCESS)
+            ok = false;
+        return ok;
+    };
+    if (workers == 1) {
+        ExrChunkCoder coder;
+        if (!coder.ready()) return fail("out of memory");
+        std::vector<unsigned char> out;
+        for (int c = 0; c < chunks && ok; ++c) {
+            encode_chunk(coder, c, out);
+            write_chunk(c, out);
+        }
+    } else {
+        const int slots = 2 * workers;
+        struct Slot {
+            std::vector<unsigned char> bytes;
+            int chunk = -1;  // the chunk it holds, once compressed
+        };
+        std::vector<Slot> ring(static_cast<size_t>(slots));
+        std::mutex lock;
+        std::condition_variable filled, emptied;
+        int next = 0, written = 0;
+        bool stop = false, no_memory = false;
+        auto work = [&] {
+            ExrChunkCoder coder;
+            std::unique_lock<std::mutex> held(lock);
+            if (!coder.ready()) {
+                no_memory = stop = true;
+                filled.notify_all();
+                return;
+            }
+            for (;;) {
+                if (stop || next >= chunks) return;
+                const int c = next++;
+                emptied.wait(held, [&] { return stop || c < written + slots; });
+                if (stop) return;
+                Slot& slot = ring[static_cast<size_t>(c % slots)];
+                std::vector<unsigned char> bytes = std::move(slot.bytes);
+                held.unlock();
+                encode_chunk(coder, c, bytes);
+                held.lock();
+                slot.bytes = std::move(bytes);
+                slot.chunk = c;
+                filled.notify_all();
+            }
+        };
+        std::vector<std::thread> pool;
+        for (int k = 0; k < workers; ++k) pool.emplace_back(work);
+        {
+            std::unique_lock<std::mutex> held(lock);
+            for (int c = 0; c < chunks && ok; ++c) {
+                Slot& slot = ring[static_cast<size_t>(c % slots)];
+                filled.wait(held, [&] { return stop || slot.chunk == c; });
+                if (stop) break;
+                std::vector<unsigned char> bytes = std::move(slot.bytes);
+                held.unlock();
+                write_chunk(c, bytes);
+                held.lock();
+                slot.bytes = std::move(bytes);
+                slot.chunk = -1;
+                written = c + 1;
+                emptied.notify_all();
+            }
+            stop = true;
+            emptied.notify_all();
+        }
+        for (std::thread& t : pool) t.join();
+        if (no_memory) return fail("out of memory");
     }
-    for (size_t a = 0; a < naov; ++a) {
-        header.channels().insert(image.aov_names[a], Imf::Channel(Imf::FLOAT));
-        frame.insert(image.aov_names[a], Imf::Slice::Make(Imf::FLOAT, image.aov.data() + a, data, naov * sizeof(float),
-                                                           naov * sizeof(float) * w));
-    }
-    // The pool is the process's: set it once, unless the host already did.
-    static std::once_flag pool;
-    std::call_once(pool, [] {
-        if (Imf::globalThreadCount() == 0) Imf::setGlobalThreadCount(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
-    });
-    try {
-        Imf::OutputFile out(path.c_str(), header);
-        out.setFrameBuffer(frame);
-        out.writePixels(image.height);
-    } catch (const std::exception& e) {
-        error = fmt::format("cannot write the OpenEXR file: {}", e.what());
-        return false;
-    }
+    if (!ok) return fail("chunk");
+    exr_result_t done = exr_finish(&ctx);
+    ctx = nullptr;
+    if (done != EXR_ERR_SUCCESS) return fail("finishing it");
     return true;
 }
 
@@ -353,7 +531,7 @@ bool can_write(const std::string& path, std::string& error) {
     return true;
 }
 
-bool write_image(const std::string& path, const Image& image, std::string& error) {
+bool write_image(const std::string& path, const Image& image, std::string& error, int threads) {
     if (!can_write(path, error)) return false;
     std::string ext = extension(path);
     if (!image.aov_names.empty() && ext != ".exr") {
@@ -364,7 +542,7 @@ bool write_image(const std::string& path, const Image& image, std::string& error
     std::filesystem::path tmp = target.parent_path() /
                                 fmt::format(".{}.tmp{}{}", target.stem().string(), std::random_device{}(), ext);
     bool ok = ext == ".png"   ? write_png_file(tmp.string(), image, error)
-              : ext == ".exr" ? write_exr(tmp.string(), image, error)
+              : ext == ".exr" ? write_exr(tmp.string(), image, threads, error)
                               : oiio_plugin(error)->write_image(tmp.string(), image, error);
     std::error_code ec;
     if (!ok) {

@@ -16,8 +16,9 @@ bool can_write(const std::string& path, std::string& error);
 
 /// Writes the image, format from the extension: 8-bit formats get sRGB encoding, float formats
 /// (EXR, HDR, TIFF as float) stay linear. Written to a temporary file beside `path` and renamed, so
-/// a failed write never leaves a partial image.
-bool write_image(const std::string& path, const Image& image, std::string& error);
+/// a failed write never leaves a partial image. OpenEXR files are compressed on `threads` threads
+/// (0: one per core).
+bool write_image(const std::string& path, const Image& image, std::string& error, int threads = 0);
 
 /// Writes a shadow map (render_depth_map's) as a TIFF through OpenImageIO, whatever the extension,
 /// with the light's matrices as "worldtocamera" and "worldtoscreen"; through a temporary file.

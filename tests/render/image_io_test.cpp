@@ -1,6 +1,7 @@
 // image_io's writers, each file read back with OpenImageIO and compared with the float image it
 // came from: PNG (8-bit sRGB, codes from the formula), OpenEXR (linear floats bit for bit, AOV
-// channels, the crop's data and display windows), and TIFF, JPEG and HDR through the plugin.
+// channels, the crop's data and display windows, the same image for any thread count, chunks laid
+// out as OpenEXR's own reader expects them), and TIFF, JPEG and HDR through the plugin.
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -11,7 +12,9 @@
 #include <set>
 
 #include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <openexr.h>
 
 #include "runtime/render/image_io.h"
 #include "tests/test_util.h"
@@ -228,6 +231,125 @@ TEST(ImageIo, ALargeExrIsWrittenWholeOnEveryRow) {
     Read r = read_back(path, false);
     ASSERT_EQ(r.pixels.size(), img.rgb.size());
     for (size_t k = 0; k < img.rgb.size(); ++k) ASSERT_EQ(r.pixels[k], img.rgb[k]) << k;
+}
+
+// The sizes OpenEXR's own reader sees for each chunk of a one-part scanline file: the bytes stored
+// and the bytes they unpack to (equal for a chunk stored uncompressed).
+struct ExrChunks {
+    int lines_per_chunk = 0;
+    std::vector<std::pair<uint64_t, uint64_t>> sizes;
+};
+
+ExrChunks exr_chunks(const std::string& path) {
+    ExrChunks out;
+    exr_context_t ctx = nullptr;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    if (exr_start_read(&ctx, path.c_str(), &init) != EXR_ERR_SUCCESS) {
+        ADD_FAILURE() << "OpenEXR cannot open " << path;
+        return out;
+    }
+    int32_t count = 0;
+    exr_attr_box2i_t data{};
+    EXPECT_EQ(exr_get_scanlines_per_chunk(ctx, 0, &out.lines_per_chunk), EXR_ERR_SUCCESS);
+    EXPECT_EQ(exr_get_chunk_count(ctx, 0, &count), EXR_ERR_SUCCESS);
+    EXPECT_EQ(exr_get_data_window(ctx, 0, &data), EXR_ERR_SUCCESS);
+    for (int32_t c = 0; c < count; ++c) {
+        exr_chunk_info_t info{};
+        EXPECT_EQ(exr_read_scanline_chunk_info(ctx, 0, data.min.y + c * out.lines_per_chunk, &info), EXR_ERR_SUCCESS);
+        out.sizes.emplace_back(info.packed_size, info.unpacked_size);
+    }
+    exr_finish(&ctx);
+    return out;
+}
+
+TEST(ImageIo, ExrChunksAreTheSameImageOnAnyThreadCount) {
+    // 16-line chunks over 213 lines: 13 whole chunks and one of 5 lines. Chunks 0-3 are one colour
+    // (they compress), 4-7 random bits (they do not, and are stored as they are), the rest a ramp.
+    // Channels whose names sort between and around R, G and B, so the file's order is not ours.
+    TempDir dir;
+    std::mt19937 rng(11);
+    render::Image img;
+    img.width = 97;
+    img.height = 213;
+    img.x = 3;
+    img.y = 30;
+    img.full_width = 120;
+    img.full_height = 250;
+    img.aov_names = {"Z", "A", "Ga"};
+    const size_t pixels = static_cast<size_t>(img.width * img.height);
+    img.rgb.resize(pixels * 3);
+    img.aov.resize(pixels * 3);
+    for (size_t p = 0; p < pixels; ++p) {
+        const size_t line = p / static_cast<size_t>(img.width);
+        for (size_t c = 0; c < 3; ++c) {
+            float rgb, aov;
+            if (line < 64) {
+                rgb = 0.25f * static_cast<float>(c + 1);
+                aov = -1.5f;
+            } else if (line < 128) {
+                rgb = std::bit_cast<float>(static_cast<uint32_t>(rng()) & 0xBFFFFFFFu);  // finite, any sign
+                aov = std::bit_cast<float>(static_cast<uint32_t>(rng()) & 0xBFFFFFFFu);
+            } else {
+                rgb = static_cast<float>(p % 1000) * 1e-3f + static_cast<float>(c);
+                aov = static_cast<float>(line) - static_cast<float>(c);
+            }
+            img.rgb[p * 3 + c] = rgb;
+            img.aov[p * 3 + c] = aov;
+        }
+    }
+    const std::vector<std::string> wrote{"R", "G", "B", "Z", "A", "Ga"};
+    for (int threads : {1, 2, 3, 16, 0}) {
+        SCOPED_TRACE("threads " + std::to_string(threads));
+        std::string path = dir.file("t" + std::to_string(threads) + ".exr"), error;
+        ASSERT_TRUE(render::write_image(path, img, error, threads)) << error;
+        Read r = read_back(path, false);
+        EXPECT_EQ(r.spec.x, 3);
+        EXPECT_EQ(r.spec.y, 30);
+        EXPECT_EQ(r.spec.width, 97);
+        EXPECT_EQ(r.spec.height, 213);
+        EXPECT_EQ(r.spec.full_width, 120);
+        EXPECT_EQ(r.spec.full_height, 250);
+        EXPECT_EQ(r.spec.get_string_attribute("compression"), "zip");
+        EXPECT_EQ(r.spec.get_string_attribute("DateTime").size(), 19u);
+        ASSERT_EQ(r.spec.nchannels, 6);
+        std::vector<std::string> names(r.spec.channelnames.begin(), r.spec.channelnames.end());
+        EXPECT_EQ(std::set<std::string>(names.begin(), names.end()), std::set<std::string>(wrote.begin(), wrote.end()));
+        size_t wrong = 0;
+        for (size_t c = 0; c < 6; ++c) {
+            const size_t k = static_cast<size_t>(std::find(wrote.begin(), wrote.end(), names[c]) - wrote.begin());
+            ASSERT_LT(k, wrote.size()) << names[c];
+            for (size_t p = 0; p < pixels; ++p) {
+                float want = k < 3 ? img.rgb[p * 3 + k] : img.aov[p * 3 + k - 3];
+                if (std::bit_cast<uint32_t>(r.pixels[p * 6 + c]) != std::bit_cast<uint32_t>(want) && wrong++ < 5)
+                    ADD_FAILURE() << "pixel " << p << " channel " << names[c];
+            }
+        }
+        EXPECT_EQ(wrong, 0u);
+        ExrChunks chunks = exr_chunks(path);
+        EXPECT_EQ(chunks.lines_per_chunk, 16);
+        ASSERT_EQ(chunks.sizes.size(), 14u);
+        for (size_t c = 0; c < 14; ++c) {
+            const uint64_t lines = c < 13 ? 16 : 5;
+            EXPECT_EQ(chunks.sizes[c].second, lines * 97 * 6 * 4) << "chunk " << c;
+            if (c < 4) EXPECT_LT(chunks.sizes[c].first * 50, chunks.sizes[c].second) << "chunk " << c;
+            else if (c < 8) EXPECT_EQ(chunks.sizes[c].first, chunks.sizes[c].second) << "chunk " << c;
+            else EXPECT_LT(chunks.sizes[c].first, chunks.sizes[c].second) << "chunk " << c;
+        }
+    }
+    EXPECT_EQ(files_in(dir).size(), 5u);
+}
+
+TEST(ImageIo, AOneLineExrAndAOnePixelExr) {
+    TempDir dir;
+    for (auto [w, h] : {std::pair{1, 1}, std::pair{700, 1}, std::pair{1, 40}}) {
+        render::Image img = ramp(std::max(w, 2), std::max(h, 2));
+        img = image_of(w, h, std::vector<float>(img.rgb.begin(), img.rgb.begin() + 3 * w * h));
+        std::string path = dir.file(fmt::format("{}x{}.exr", w, h)), error;
+        ASSERT_TRUE(render::write_image(path, img, error, 2)) << error;
+        Read r = read_back(path, false);
+        ASSERT_EQ(r.pixels.size(), img.rgb.size());
+        for (size_t k = 0; k < img.rgb.size(); ++k) ASSERT_EQ(r.pixels[k], img.rgb[k]) << w << "x" << h << " " << k;
+    }
 }
 
 TEST(ImageIo, TiffJpegAndHdrGoThroughOpenImageIo) {
