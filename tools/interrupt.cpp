@@ -1,8 +1,12 @@
 // The SIGINT/SIGTERM handlers and the interruptible write of tools/interrupt.h.
 #include "tools/interrupt.h"
 
+#include <fcntl.h>
+#include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -21,6 +25,10 @@ std::atomic<bool> g_interrupted{false};
 volatile std::sig_atomic_t g_signal = 0;
 static_assert(std::atomic<bool>::is_always_lock_free, "the handler may only touch lock-free atomics");
 
+// The self-pipe: the handler writes a byte that wakes every wait_for (it is never read, so later
+// waits return at once too). Made before the handlers are installed, never closed.
+int g_wake[2] = {-1, -1};
+
 extern "C" void on_interrupt(int sig) {
     if (g_interrupted.load()) {
         // The second one: the user insists.
@@ -30,11 +38,50 @@ extern "C" void on_interrupt(int sig) {
     }
     g_signal = sig;
     g_interrupted.store(true);
+    if (g_wake[1] >= 0) {
+        int saved = errno;
+        [[maybe_unused]] ssize_t n = ::write(g_wake[1], "!", 1);
+        errno = saved;
+    }
 }
 
 }  // namespace
 
+Event::Event() {
+    if (::pipe2(m_pipe, O_CLOEXEC | O_NONBLOCK) != 0) m_pipe[0] = m_pipe[1] = -1;
+}
+
+Event::~Event() {
+    for (int fd : m_pipe)
+        if (fd >= 0) ::close(fd);
+}
+
+void Event::set() {
+    m_set.store(true, std::memory_order_release);
+    if (m_pipe[1] >= 0) [[maybe_unused]] ssize_t n = ::write(m_pipe[1], "!", 1);
+}
+
+bool wait_for(const Event* event, std::chrono::milliseconds timeout) {
+    using clock = std::chrono::steady_clock;
+    const auto end = clock::now() + timeout;
+    for (;;) {
+        if (event && event->is_set()) return true;
+        if (g_interrupted.load()) return false;
+        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - clock::now());
+        if (left.count() <= 0) return false;
+        pollfd fds[2];
+        nfds_t n = 0;
+        if (event && event->fd() >= 0) fds[n++] = {event->fd(), POLLIN, 0};
+        if (g_wake[0] >= 0) fds[n++] = {g_wake[0], POLLIN, 0};
+        // Only if the event has no pipe (pipe2 failed) is there nothing to wake on: then look every 10 ms.
+        const long long cap = event && event->fd() < 0 ? 10 : 1 << 30;
+        ::poll(fds, n, static_cast<int>(std::min<long long>(left.count() + 1, cap)));
+        // A wake-up, EINTR or the time: the loop looks at the flags again.
+    }
+}
+
 void catch_interrupts() {
+    if (g_wake[0] < 0 && ::pipe2(g_wake, O_CLOEXEC | O_NONBLOCK) != 0) g_wake[0] = g_wake[1] = -1;
     struct sigaction action {};
     action.sa_handler = on_interrupt;
     sigemptyset(&action.sa_mask);
@@ -74,21 +121,20 @@ bool write_unless_interrupted(const std::string& path,
     // The writer runs on its own thread so that an interrupt is seen while it works; it owns its
     // state, since the process may end before it does.
     struct Job {
-        std::atomic<bool> done{false};
+        Event done;
         bool ok = false;
         std::string error;
     };
     auto job = std::make_shared<Job>();
     std::thread writer([job, write, name = file.string()] {
         job->ok = write(name, job->error);
-        job->done.store(true, std::memory_order_release);
+        job->done.set();
     });
-    while (!job->done.load(std::memory_order_acquire)) {
+    while (!wait_for(&job->done, std::chrono::hours(24))) {
         if (g_interrupted.load()) {
             remove_folder();
             stop_for_interrupt(program, detail);
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     writer.join();
     if (g_interrupted.load()) {

@@ -1,8 +1,10 @@
-// A clean stop on SIGINT and SIGTERM: the handlers only set a flag that long work polls; the
-// program then removes what it had half written, says so and ends as the signal would have ended it.
+// A clean stop on SIGINT and SIGTERM: the handlers only set a flag that long work reads, and wake
+// whoever waits (Event, wait_for); the program then removes what it had half written, says so and
+// ends as the signal would have ended it.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -14,6 +16,28 @@ void catch_interrupts();
 
 /// True once SIGINT or SIGTERM has arrived (pass it to render::RenderOptions::cancel).
 const std::atomic<bool>& interrupted();
+
+/// A flag one thread sets and another waits for; the wait (wait_for) also ends on SIGINT or SIGTERM
+/// once catch_interrupts() is installed, so nothing polls: both wake the waiter through a pipe.
+class Event {
+public:
+    Event();
+    ~Event();
+    Event(const Event&) = delete;
+    Event& operator=(const Event&) = delete;
+    /// Sets the flag and wakes the waiter (any thread; not from a signal handler).
+    void set();
+    bool is_set() const { return m_set.load(std::memory_order_acquire); }
+    int fd() const { return m_pipe[0]; }
+
+private:
+    std::atomic<bool> m_set{false};
+    int m_pipe[2] = {-1, -1};
+};
+
+/// Waits until `event` (may be null) is set, an interrupt arrives, or `timeout` passes, whichever
+/// is first. True if the event was set.
+bool wait_for(const Event* event, std::chrono::milliseconds timeout);
 
 /// Prints "PROGRAM: stopped by SIGINT; DETAIL" (or SIGTERM) on stderr, then ends the process by
 /// that signal (so a shell reports 130 or 143, and a script running the program stops as well).

@@ -919,20 +919,21 @@ int serve(const ServeOptions& o) {
                 token.c_str(), file.c_str());
     std::fflush(stdout);
     // The signal handler only sets a flag; this thread turns it into a stop of the server.
-    std::atomic<bool> done{false};
+    // It waits on the interrupt or the server's end, whichever comes first (no polling, so the
+    // process ends as soon as the server does).
+    Event done;
     std::thread watcher([&] {
-        bool stopped = false;
-        while (!done.load()) {
-            if (!stopped && interrupted().load() && server.is_running()) {
-                preview.cancel_all();
-                server.stop();
-                stopped = true;
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        while (!wait_for(&done, std::chrono::hours(24))) {
+            if (!interrupted().load()) continue;
+            preview.cancel_all();
+            // A stop before listen has started would be lost; that window is a moment at start-up.
+            while (!done.is_set() && !server.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            if (!done.is_set()) server.stop();
+            return;
         }
     });
     bool ok = server.listen_after_bind();
-    done.store(true);
+    done.set();
     watcher.join();
     if (interrupted()) stop_for_interrupt("slrender", "preview stopped");
     if (!ok) {

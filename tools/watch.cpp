@@ -57,15 +57,10 @@ Stamps stamp_all(const std::vector<std::string>& files) {
     return out;
 }
 
-// Sleeps for `d` in short steps; false if an interrupt came meanwhile.
+// Sleeps for `d`, or less if an interrupt wakes it; false if one came.
 bool nap(std::chrono::milliseconds d) {
-    auto end = std::chrono::steady_clock::now() + d;
-    while (!interrupted()) {
-        auto now = std::chrono::steady_clock::now();
-        if (now >= end) return true;
-        std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(end - now, std::chrono::milliseconds(10)));
-    }
-    return false;
+    wait_for(nullptr, d);
+    return !interrupted();
 }
 
 void add_unique(std::vector<std::string>& to, const std::vector<std::string>& from) {
