@@ -38,8 +38,23 @@ add_custom_command(
   DEPENDS ${MORTAR_SERVE_ASSETS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
   COMMENT "Embedding the preview page (tools/serve/)")
 add_library(mortar_serve STATIC serve.cpp ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp)
-target_link_libraries(mortar_serve PUBLIC mortar_tools mortar_image PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+target_link_libraries(mortar_serve PUBLIC mortar_tools mortar_image PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+file(RELATIVE_PATH MORTAR_LIB_FROM_BIN /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
+target_compile_definitions(mortar_serve PRIVATE MORTAR_LIB_FROM_BIN="${MORTAR_LIB_FROM_BIN}")
 target_link_libraries(slrender PRIVATE mortar_serve)
+# libmortar_http.so (http_plugin.h): cpp-httplib, with the OpenSSL and brotli Debian builds it
+# with, opened by the preview alone, so that no other run of slrender loads or initialises them.
+add_library(mortar_http MODULE http_plugin.cpp)
+set_target_properties(mortar_http PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(mortar_http PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(mortar_http PRIVATE PkgConfig::HTTPLIB)
+target_link_options(mortar_http PRIVATE
+  $<$<NOT:$<OR:$<BOOL:${MORTAR_SANITIZE}>,$<BOOL:${MORTAR_FUZZ}>>>:-Wl,--no-undefined>)
+add_dependencies(slrender mortar_http)
+install(TARGETS mortar_http LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 install(TARGETS slc slinfo slrun slrender RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

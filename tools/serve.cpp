@@ -16,8 +16,9 @@
 #include <regex>
 #include <thread>
 
+#include <dlfcn.h>
+
 #include <fmt/format.h>
-#include <httplib.h>
 #include <nlohmann/json.hpp>
 
 #include "compiler/frontend.h"
@@ -27,6 +28,7 @@
 #include "runtime/render/render.h"
 #include "runtime/vm.h"
 #include "tools/embedded_shaders.h"
+#include "tools/http_plugin.h"
 #include "tools/interrupt.h"
 #include "tools/serve_assets.h"
 #include "tools/tool_util.h"
@@ -698,12 +700,54 @@ private:
     bool m_stopping = false;
 };
 
-void send_json(httplib::Response& res, int status, const json& body) {
-    res.status = status;
-    res.set_content(dump(body), "application/json");
+// libmortar_http.so (http_plugin.h), opened once: beside the program, then in its library folder
+// (../lib from bin/, in the build tree and the install); null with `error` saying which file and why.
+const http::Plugin* http_plugin(std::string& error) {
+    static std::once_flag once;
+    static const http::Plugin* plugin = nullptr;
+    static std::string why;
+    std::call_once(once, [] {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+        std::vector<fs::path> files;
+        if (!ec)
+            for (const fs::path& f : {exe.parent_path() / http::kPluginFile,
+                                      exe.parent_path() / MORTAR_LIB_FROM_BIN / http::kPluginFile})
+                files.push_back(f.lexically_normal());
+        auto found = std::find_if(files.begin(), files.end(), [&](const fs::path& f) { return fs::exists(f, ec); });
+        if (found == files.end()) {
+            std::string looked;
+            for (const auto& f : files) looked += (looked.empty() ? "'" : ", '") + f.string() + "'";
+            why = fmt::format("{} is not installed (looked for {})", http::kPluginFile, looked);
+            return;
+        }
+        void* lib = dlopen(found->c_str(), RTLD_NOW | RTLD_LOCAL);
+        if (!lib) {
+            const char* e = dlerror();
+            why = fmt::format("cannot load '{}': {}", found->string(), e ? e : "unknown error");
+            return;
+        }
+        auto entry = reinterpret_cast<MortarHttpPluginEntry>(dlsym(lib, http::kPluginEntry));
+        const http::Plugin* table = entry ? entry() : nullptr;
+        if (!table || table->version != http::kPluginVersion) {
+            why = fmt::format("'{}' is not the HTTP plugin of this build of Mortar", found->string());
+            dlclose(lib);
+            return;
+        }
+        plugin = table;  // kept open for the life of the process
+    });
+    if (!plugin) error = why;
+    return plugin;
 }
 
-void send_error(httplib::Response& res, int status, const std::string& message) {
+void send_json(http::Response& res, int status, const json& body) {
+    res.set_status(status);
+    std::string text = dump(body);
+    res.set_content(text.data(), text.size(), "application/json");
+}
+
+void send_error(http::Response& res, int status, const std::string& message) {
     send_json(res, status, {{"ok", false}, {"error", message}});
 }
 
@@ -811,56 +855,62 @@ int serve(const ServeOptions& o) {
         if (load_named_shader(n, {}, p, why) && p.kind == bc::ShaderKind::Surface) examples.push_back(n);
     }
 
-    httplib::Server server;
-    server.set_payload_max_length(ServeLimits::kMaxBodyBytes);
-    server.set_read_timeout(5, 0);
-    server.set_write_timeout(5, 0);
-    server.set_keep_alive_timeout(5);
-    server.set_default_headers({{"Cache-Control", "no-store"},
+    std::string why;
+    const http::Plugin* plugin = http_plugin(why);
+    if (!plugin) {
+        std::fprintf(stderr, "error: the preview's HTTP server is a plugin, and %s\n", why.c_str());
+        return 1;
+    }
+    http::Settings settings;
+    settings.max_body_bytes = ServeLimits::kMaxBodyBytes;
+    settings.default_headers = {{"Cache-Control", "no-store"},
                                 {"X-Content-Type-Options", "nosniff"},
                                 {"Referrer-Policy", "no-referrer"},
                                 {"Content-Security-Policy",
-                                 "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'"}});
+                                 "default-src 'self'; img-src 'self' data:; style-src 'self'; script-src 'self'"}};
+    std::unique_ptr<http::Server> owned(plugin->make_server(settings));
+    http::Server& server = *owned;
     int bound_port = port;
     // Only this machine's pages may talk to the server: a Host header other than 127.0.0.1 or
     // localhost with our port is a page elsewhere reaching in through DNS rebinding.
-    server.set_pre_routing_handler([&](const httplib::Request& req, httplib::Response& res) {
-        if (req.has_header("Host")) {
-            std::string host = req.get_header_value("Host");
+    server.pre_routing([&](const http::Request& req, http::Response& res) {
+        if (req.header_count("Host")) {
+            std::string host = req.header("Host");
             if (host != fmt::format("127.0.0.1:{}", bound_port) && host != fmt::format("localhost:{}", bound_port)) {
                 send_error(res, 403, "the preview answers only requests for 127.0.0.1 or localhost");
-                return httplib::Server::HandlerResponse::Handled;
+                return true;
             }
         }
         // The API is the owner's alone: every request carries this start's token, as the header
         // X-Mortar-Token or the query parameter token, and every copy given must be right. The
         // page's own files hold nothing of the owner's and are served to anyone.
-        if (req.path.rfind("/api/", 0) == 0) {
+        if (req.path().rfind("/api/", 0) == 0) {
             size_t given = 0;
             bool right = true;
-            for (size_t k = 0, n = req.get_header_value_count("X-Mortar-Token"); k < n; ++k, ++given)
-                right = same_token(req.get_header_value("X-Mortar-Token", k), token) && right;
-            for (size_t k = 0, n = req.get_param_value_count("token"); k < n; ++k, ++given)
-                right = same_token(req.get_param_value("token", k), token) && right;
+            for (size_t k = 0, n = req.header_count("X-Mortar-Token"); k < n; ++k, ++given)
+                right = same_token(req.header("X-Mortar-Token", k), token) && right;
+            for (size_t k = 0, n = req.param_count("token"); k < n; ++k, ++given)
+                right = same_token(req.param("token", k), token) && right;
             if (given == 0 || !right) {
                 send_error(res, 403, given == 0 ? "this preview needs its token: open the address slrender printed "
                                                   "(it ends in ?token=...)"
                                                 : "wrong token: open the address this slrender printed");
-                return httplib::Server::HandlerResponse::Handled;
+                return true;
             }
         }
-        return httplib::Server::HandlerResponse::Unhandled;
+        return false;
     });
     // Every 4xx and 5xx carries a JSON body, including those httplib makes itself (413, 404).
-    server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
-        if (!res.body.empty()) return;
-        const char* what = res.status == 404 ? "no such route"
-                         : res.status == 413 ? "the request is larger than the preview accepts"
-                         : res.status == 405 ? "method not allowed"
-                                             : "bad request";
-        send_error(res, res.status, fmt::format("{} ({})", what, res.status));
+    server.on_error([](const http::Request&, http::Response& res) {
+        if (res.has_body()) return;
+        const int status = res.status();
+        const char* what = status == 404 ? "no such route"
+                         : status == 413 ? "the request is larger than the preview accepts"
+                         : status == 405 ? "method not allowed"
+                                         : "bad request";
+        send_error(res, status, fmt::format("{} ({})", what, status));
     });
-    server.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+    server.on_exception([](const http::Request&, http::Response& res, std::exception_ptr ep) {
         std::string what = "internal error";
         try {
             if (ep) std::rethrow_exception(ep);
@@ -871,7 +921,7 @@ int serve(const ServeOptions& o) {
         send_error(res, 500, what);
     });
 
-    server.Get("/api/start", [&](const httplib::Request&, httplib::Response& res) {
+    server.get("/api/start", [&](const http::Request&, http::Response& res) {
         json limits = {{"max_side", ServeLimits::kMaxSide}, {"min_side", ServeLimits::kMinSide},
                        {"max_spp", ServeLimits::kMaxSpp}, {"max_body_bytes", ServeLimits::kMaxBodyBytes},
                        {"time_limit_s", ServeLimits::kTimeLimitSeconds},
@@ -879,22 +929,23 @@ int serve(const ServeOptions& o) {
         send_json(res, 200, {{"file", file}, {"source", source}, {"examples", examples}, {"limits", limits},
                              {"scene", preview.scene()}, {"version", kVersion}});
     });
-    server.Get(R"(/api/example/([A-Za-z0-9_]+))", [&](const httplib::Request& req, httplib::Response& res) {
-        const char* text = embedded_shader(req.matches[1]);
-        if (!text) return send_error(res, 404, fmt::format("no shipped shader '{}'", req.matches[1].str()));
-        send_json(res, 200, {{"name", req.matches[1].str()}, {"source", text}});
+    server.get(R"(/api/example/([A-Za-z0-9_]+))", [&](const http::Request& req, http::Response& res) {
+        const std::string name = req.match(1);
+        const char* text = embedded_shader(name);
+        if (!text) return send_error(res, 404, fmt::format("no shipped shader '{}'", name));
+        send_json(res, 200, {{"name", name}, {"source", text}});
     });
-    server.Post("/api/render", [&](const httplib::Request& req, httplib::Response& res) {
+    server.post("/api/render", [&](const http::Request& req, http::Response& res) {
         // A JSON content type makes a browser ask first before a page from elsewhere may post.
-        if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0)
+        if (req.header("Content-Type").rfind("application/json", 0) != 0)
             return send_error(res, 415, "send the request as application/json");
         Request r;
         std::string why;
-        if (!parse_request(req.body, r, why)) return send_error(res, 400, why);
+        if (!parse_request(req.body(), r, why)) return send_error(res, 400, why);
         send_json(res, 200, preview.run(r));
     });
-    server.Get(R"(/(.*))", [&](const httplib::Request& req, httplib::Response& res) {
-        std::string path = req.matches[1];
+    server.get(R"(/(.*))", [&](const http::Request& req, http::Response& res) {
+        std::string path = req.match(1);
         if (path.find("..") != std::string::npos || path.find('\\') != std::string::npos)
             return send_error(res, 400, "paths may not leave the page's folder");
         if (path.empty()) path = "index.html";
@@ -904,12 +955,8 @@ int serve(const ServeOptions& o) {
     });
 
     catch_interrupts();
-    if (port == 0) {
-        bound_port = server.bind_to_any_port("127.0.0.1");
-        if (bound_port < 0) port = -1;
-    } else if (!server.bind_to_port("127.0.0.1", port)) {
-        port = -1;
-    }
+    bound_port = server.bind("127.0.0.1", port);
+    if (bound_port < 0) port = -1;
     if (port < 0) {
         std::fprintf(stderr, "error: cannot listen on 127.0.0.1:%s (is the port in use?)\n",
                      o.port.empty() ? std::to_string(ServeLimits::kDefaultPort).c_str() : o.port.c_str());
@@ -932,7 +979,7 @@ int serve(const ServeOptions& o) {
             return;
         }
     });
-    bool ok = server.listen_after_bind();
+    bool ok = server.listen();
     done.set();
     watcher.join();
     if (interrupted()) stop_for_interrupt("slrender", "preview stopped");

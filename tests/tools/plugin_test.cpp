@@ -93,3 +93,30 @@ TEST(Plugin, AMissingOrBrokenPluginIsReportedWhenNeededOnly) {
     EXPECT_TRUE(has(err, "file too short") || has(err, "invalid ELF header")) << err;
     EXPECT_FALSE(std::filesystem::exists(dir.file("a.tif")));
 }
+
+// The preview's HTTP server (cpp-httplib, and with it OpenSSL and brotli) is libmortar_http.so,
+// opened only by --serve; OpenEXR files need only OpenEXR's core library, not its C++ ones.
+TEST(Plugin, OnlyThePreviewLoadsTheHttpServerAndOpenSsl) {
+    TempDir dir;
+    const std::string slrender = kBin + "/slrender";
+    std::string out, err;
+    ASSERT_EQ(run("readelf -d " + slrender, &out, &err), 0) << err;
+    for (const char* lib : {"httplib", "libssl", "libcrypto", "brotli", "libOpenEXR-", "libImath", "libIex", "libIlmThread"})
+        EXPECT_FALSE(has(out, lib)) << lib << " in\n" << out;
+    EXPECT_TRUE(has(out, "libOpenEXRCore")) << out;
+    int status = 0;
+    for (const std::string& args : {std::string("--version"), "--res 16 16 -o " + dir.file("a.exr")}) {
+        std::string log = loaded_by(slrender, args, status);
+        EXPECT_EQ(status, 0) << log;
+        EXPECT_FALSE(has(log, "libmortar_http.so")) << args;
+        EXPECT_FALSE(has(log, "libssl")) << args;
+    }
+    // Without the plugin, --serve says which file it looked for; nothing else changes.
+    std::filesystem::create_directories(dir.path / "bin");
+    const std::string copy = (dir.path / "bin" / "slrender").string();
+    std::filesystem::copy_file(slrender, copy);
+    EXPECT_EQ(run(copy + " --serve 0", &out, &err), 1);
+    EXPECT_TRUE(has(err, "the preview's HTTP server is a plugin, and libmortar_http.so is not installed")) << err;
+    EXPECT_TRUE(has(err, (dir.path / "bin" / "libmortar_http.so").string())) << err;
+    EXPECT_EQ(run(copy + " --res 16 16 -o " + dir.file("b.png"), &out, &err), 0) << err;
+}
