@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Whole-process timings of slrender (issue 17): start-up (--version, with its peak memory), the brick
 # at 512x512 to PNG, the marble at 1024x1024 on 2 threads, and the write of a 4096x4096 OpenEXR
-# (slrender --stats' write time) and of a 1024x1024 PNG. Prints medians over hyperfine's runs.
+# (slrender --stats' write time, on 2 threads) and of a 1024x1024 PNG; then the start-up of slc,
+# slrun and slinfo from the same folder. Prints medians over hyperfine's runs.
 #   bench/whole_process.sh [--runs N] [SLRENDER ...]
 # With several slrender programs (an old build and a new one) each is measured in turn within the
 # same run, so their ratios hold even on a loaded machine. Default: build/bin/slrender.
@@ -12,7 +13,7 @@ programs=()
 while (($#)); do
     case "$1" in
     --runs) runs=$2; shift 2 ;;
-    -h | --help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) programs+=("$(realpath "$1")"); shift ;;
     esac
 done
@@ -23,11 +24,11 @@ trap 'rm -rf "$work"' EXIT
 # The median of a hyperfine JSON export, in milliseconds.
 median_ms() { python3 -c 'import json, sys; print("%.1f" % (1000 * json.load(open(sys.argv[1]))["results"][0]["median"]))' "$1"; }
 
-# Peak resident memory (MB) of one run, from the kernel's accounting of the finished child.
+# Peak resident memory (MB) of one run, as GNU time reports it. (Python's resource module would
+# count its own size: a child it starts with vfork takes the parent's peak with it through exec.)
 peak_mb() {
-    python3 -c 'import resource, subprocess, sys
-subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, check=True)
-print("%.1f" % (resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024))' "$@"
+    /usr/bin/time -f '%M' -o "$work/rss" "$@" > /dev/null
+    awk '{ printf "%.1f\n", $1 / 1024 }' "$work/rss"
 }
 
 # The median of `slrender --stats`' write time (seconds) over `runs` renders, in milliseconds.
@@ -42,7 +43,7 @@ write_ms() {
 bench() {  # name command...
     local json=$work/$1.json
     shift
-    hyperfine --style none --warmup 2 --runs "$runs" --export-json "$json" "$*" > /dev/null
+    hyperfine -N --style none --warmup 2 --runs "$runs" --export-json "$json" "$*" > /dev/null
     median_ms "$json"
 }
 
@@ -58,4 +59,16 @@ for p in "${programs[@]}"; do
     exr=$(write_ms "$p" 3 marble --res 4096 4096 --threads 2 -o "$out.exr")
     png=$(write_ms "$p" "$runs" --res 1024 1024 --threads 2 -o "$out.png")
     printf '%-34s %10s %10s %10s %10s %12s %12s\n' "$p" "$version ms" "$mb" "$brick ms" "$marble ms" "$exr ms" "$png ms"
+done
+
+echo
+echo "the other tools, --version: medians of $runs runs (hyperfine), and peak memory"
+printf '%-34s %16s %16s %16s\n' folder slc slrun slinfo
+for p in "${programs[@]}"; do
+    row=()
+    for tool in slc slrun slinfo; do
+        t=$(dirname "$p")/$tool
+        if [ -x "$t" ]; then row+=("$(bench "$tool" "$t" --version) ms $(peak_mb "$t" --version) MB"); else row+=("-"); fi
+    done
+    printf '%-34s %16s %16s %16s\n' "$(dirname "$p")" "${row[@]}"
 done

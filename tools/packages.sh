@@ -8,7 +8,7 @@
 mortar_packages=(cmake g++ make re2c bison ccache pkg-config libglm-dev libfmt-dev libcli11-dev
                  libopenimageio-dev openimageio-tools libopencv-core-dev libgtest-dev libgmock-dev
                  libbenchmark-dev libcpp-httplib-dev nlohmann-json3-dev libhwy-dev libopenexr-dev libpng-dev libdeflate-dev
-                 hyperfine)
+                 hyperfine time)
 # CI's other stages: the live preview's browser test (tests/browser/run.sh) and the sanitizer and
 # fuzz builds (tools/sanitize_and_fuzz.sh; libclang-rt-dev has libFuzzer and clang's sanitizers).
 mortar_ci_packages=(chromium clang libclang-rt-dev)

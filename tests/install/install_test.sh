@@ -12,7 +12,7 @@ fail() { echo "install_test: $*" >&2; exit 1; }
 
 cmake --install "$build" --prefix "$prefix" > "$tmp/install.log" || { cat "$tmp/install.log"; fail "cmake --install failed"; }
 for f in bin/slc bin/slinfo bin/slrun bin/slrender include/mortar/mortar.h include/mortar/image.h \
-         lib/libmortar.so lib/libmortar_image.so lib/libmortar_oiio.so lib/cmake/Mortar/MortarConfig.cmake \
+         lib/libmortar.so lib/libmortar_image.so lib/libmortar_oiio.so lib/libmortar_http.so lib/cmake/Mortar/MortarConfig.cmake \
          lib/cmake/Mortar/MortarConfigVersion.cmake lib/cmake/Mortar/MortarTargets.cmake \
          share/mortar/shaders/brick.sl share/mortar/shaders/classic/noisefns.h; do
     [ -e "$prefix/$f" ] || fail "the install has no $f"
