@@ -17,6 +17,7 @@
 #include <limits>
 #include <mutex>
 #include <random>
+#include <system_error>
 #include <thread>
 
 #include <fmt/format.h>
@@ -434,9 +435,13 @@ bool write_exr(const std::string& path, const Image& image, int threads, std::st
         ExrChunkCoder coder;
         if (!coder.ready()) return fail("out of memory");
         std::vector<unsigned char> out;
-        for (int c = 0; c < chunks && ok; ++c) {
-            encode_chunk(coder, c, out);
-            write_chunk(c, out);
+        try {
+            for (int c = 0; c < chunks && ok; ++c) {
+                encode_chunk(coder, c, out);
+                write_chunk(c, out);
+            }
+        } catch (const std::bad_alloc&) {
+            return fail("out of memory");
         }
     } else {
         const int slots = 2 * workers;
@@ -465,15 +470,31 @@ bool write_exr(const std::string& path, const Image& image, int threads, std::st
                 Slot& slot = ring[static_cast<size_t>(c % slots)];
                 std::vector<unsigned char> bytes = std::move(slot.bytes);
                 held.unlock();
-                encode_chunk(coder, c, bytes);
+                bool encoded = true;
+                try {
+                    encode_chunk(coder, c, bytes);
+                } catch (const std::bad_alloc&) {
+                    encoded = false;
+                }
                 held.lock();
+                if (!encoded) {
+                    no_memory = stop = true;
+                    filled.notify_all();
+                    emptied.notify_all();
+                    return;
+                }
                 slot.bytes = std::move(bytes);
                 slot.chunk = c;
                 filled.notify_all();
             }
         };
         std::vector<std::thread> pool;
-        for (int k = 0; k < workers; ++k) pool.emplace_back(work);
+        try {
+            for (int k = 0; k < workers; ++k) pool.emplace_back(work);
+        } catch (const std::system_error&) {
+            // The threads that did start finish the file.
+        }
+        if (pool.empty()) return fail("cannot start a thread to compress it");
         {
             std::unique_lock<std::mutex> held(lock);
             for (int c = 0; c < chunks && ok; ++c) {
