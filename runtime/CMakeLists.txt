@@ -22,7 +22,8 @@ target_include_directories(mortar_runtime PRIVATE $<TARGET_PROPERTY:hwy::hwy,INT
 target_link_libraries(mortar_runtime PUBLIC mortar_bytecode glm::glm fmt::fmt)
 
 # The renderer (no image files: those are image_io's).
-add_library(mortar_render STATIC render/render.cpp render/stages.cpp render/scene.cpp render/shadow_map.cpp)
+add_library(mortar_render STATIC render/render.cpp render/stages.cpp render/scene.cpp render/shadow_map.cpp
+  render/stages/view.cpp render/stages/lanes.cpp render/stages/film.cpp)
 target_link_libraries(mortar_render PUBLIC mortar_runtime)
 find_package(Threads REQUIRED)
 target_link_libraries(mortar_render PUBLIC Threads::Threads)

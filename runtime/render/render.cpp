@@ -20,6 +20,7 @@
 
 #include "runtime/camera_spaces.h"
 #include "runtime/hash.h"
+#include "runtime/render/pipeline.h"
 #include "runtime/render/stages.h"
 #include "runtime/render/scene.h"
 #include "runtime/render/shadow_map.h"
@@ -32,23 +33,11 @@ namespace {
 
 using rsl::Mat4;
 using rsl::Vec3;
+using stage::kTile;
+using stage::View;
 constexpr int N = kGridSize;
-constexpr int kTile = 16;
-constexpr float kPi = 3.14159265358979f;
 
-// RSL matrices are row-vector transforms: p' = p * M, so a composition reads left to right.
-Mat4 matrix_rows(const Vec3& x, const Vec3& y, const Vec3& z, const Vec3& t) {
-    Mat4 m(1.0f);
-    for (int j = 0; j < 3; ++j) {
-        m[0][j] = x[j];
-        m[1][j] = y[j];
-        m[2][j] = z[j];
-        m[3][j] = t[j];
-    }
-    return m;
-}
 
-// The calling thread's CPU time, which RenderStats::surface_seconds sums: unlike wall time, it
 // leaves out the time other work on a shared machine takes the core away.
 std::chrono::nanoseconds thread_cpu_time() {
     timespec ts{};
@@ -69,143 +58,6 @@ std::chrono::nanoseconds cpu_read_cost() {
     }
     std::nth_element(steps.begin(), steps.begin() + 7, steps.end());
     return steps[7];
-}
-
-struct View {
-    Vec3 pos, right, up, forward;
-    float tan_half;
-    Mat4 camera_from_world;  // RSL order
-    Mat4 world_from_object;
-    Mat4 camera_from_object;
-    Mat4 object_from_camera;  // its inverse, for normals (computed once, not per hit)
-};
-
-View make_view(const RenderOptions& o) {
-    View v;
-    v.pos = Vec3(o.camera.position[0], o.camera.position[1], o.camera.position[2]);
-    Vec3 target(o.camera.look_at[0], o.camera.look_at[1], o.camera.look_at[2]);
-    v.forward = rsl::normalize(target - v.pos);
-    Vec3 world_up(0.0f, 1.0f, 0.0f);
-    if (std::fabs(rsl::dot(world_up, v.forward)) > 0.999f) world_up = Vec3(0.0f, 0.0f, 1.0f);
-    // RenderMan's camera space is left-handed: x right, y up, z forward.
-    v.right = rsl::normalize(rsl::cross(world_up, v.forward));
-    v.up = rsl::cross(v.forward, v.right);
-    v.tan_half = std::tan(o.camera.fov * 0.5f * kPi / 180.0f);
-    // p_cam[j] = (p - pos) . axis_j
-    Vec3 t(-rsl::dot(v.pos, v.right), -rsl::dot(v.pos, v.up), -rsl::dot(v.pos, v.forward));
-    v.camera_from_world = matrix_rows(Vec3(v.right.x, v.up.x, v.forward.x), Vec3(v.right.y, v.up.y, v.forward.y),
-                                      Vec3(v.right.z, v.up.z, v.forward.z), t);
-    if (o.object != Object::Plane) {
-        // With the ground too, both share this object space: the ground is the plane z = -1 in it.
-        // The sphere's pole axis (object z) points up the world's y; object y faces the camera (-z).
-        v.world_from_object = matrix_rows(Vec3(1, 0, 0), Vec3(0, 0, -1), Vec3(0, 1, 0), Vec3(0, 0, 0));
-    } else {
-        v.world_from_object = Mat4(1.0f);
-    }
-    v.camera_from_object = rsl::mul(v.world_from_object, v.camera_from_world);
-    v.object_from_camera = rsl::inverse(v.camera_from_object);
-    return v;
-}
-
-struct Hit {
-    bool hit = false;
-    Vec3 P, N, Ng, dPdu, dPdv;  // camera space (P and N as a displacement shader leaves them)
-    float u = 0, v = 0;
-};
-
-Hit intersect(const View& view, Object object, const Vec3& dir_world) {
-    Hit h;
-    const Vec3& o = view.pos;
-    Vec3 pw;
-    Vec3 po, n_o, dpdu_o, dpdv_o;
-    bool ground = false;
-    if (object == Object::SpherePlane) {
-        float t;
-        Shape s = Scene(object).nearest(o, dir_world, 0.0f, __builtin_inff(), t);
-        if (s == Shape::None) return h;
-        ground = s == Shape::Ground;
-    }
-    if (ground) {
-        // The ground in the shared object space: z = -1, u along x and v along y over its square.
-        const float g = Scene::kGroundHalf;
-        float t = (Scene::kGroundY - o.y) / dir_world.y;
-        pw = o + dir_world * t;
-        po = Vec3(pw.x, -pw.z, pw.y);
-        h.u = (po.x + g) / (2 * g);
-        h.v = (po.y + g) / (2 * g);
-        dpdu_o = Vec3(2 * g, 0, 0);
-        dpdv_o = Vec3(0, 2 * g, 0);
-        n_o = Vec3(0, 0, 1);
-    } else if (object != Object::Plane) {
-        // |o + t d|^2 = 1, nearest t > 0.
-        float b = rsl::dot(o, dir_world);
-        float c = rsl::dot(o, o) - 1.0f;
-        float disc = b * b - c;
-        if (disc < 0) return h;
-        float t = -b - std::sqrt(disc);
-        if (t <= 0) t = -b + std::sqrt(disc);
-        if (t <= 0) return h;
-        pw = o + dir_world * t;
-        po = Vec3(pw.x, -pw.z, pw.y);  // world to object (inverse of world_from_object)
-        float z = rsl::clamp(po.z, -1.0f, 1.0f);
-        float theta = std::asin(z);                 // latitude, -pi/2 at v = 0
-        float phi = std::atan2(po.y, po.x);
-        if (phi < 0) phi += 2 * kPi;
-        h.u = phi / (2 * kPi);
-        h.v = (theta + kPi / 2) / kPi;
-        float ct = std::cos(theta), st = std::sin(theta), cp = std::cos(phi), sp = std::sin(phi);
-        dpdu_o = Vec3(-ct * sp, ct * cp, 0.0f) * (2 * kPi);
-        dpdv_o = Vec3(-st * cp, -st * sp, ct) * kPi;
-        n_o = rsl::normalize(po);
-    } else {
-        if (std::fabs(dir_world.z) < 1e-12f) return h;
-        float t = -o.z / dir_world.z;
-        if (t <= 0) return h;
-        pw = o + dir_world * t;
-        if (pw.x < -1 || pw.x > 1 || pw.y < -1 || pw.y > 1) return h;
-        po = pw;
-        h.u = (pw.x + 1) * 0.5f;
-        h.v = (1 - pw.y) * 0.5f;
-        dpdu_o = Vec3(2, 0, 0);
-        dpdv_o = Vec3(0, -2, 0);
-        n_o = Vec3(0, 0, -1);
-    }
-    h.hit = true;
-    h.P = rsl::transform_point(view.camera_from_object, po);
-    h.N = h.Ng = rsl::normalize(rsl::transform_normal_by_inverse(view.object_from_camera, n_o));
-    h.dPdu = rsl::transform_vector(view.camera_from_object, dpdu_o);
-    h.dPdv = rsl::transform_vector(view.camera_from_object, dpdv_o);
-    return h;
-}
-
-// How u and v change across a sample's share of the image (its cell: `cell_x` by `cell_y`
-// image-plane units, the pixel divided among the strata), from the ray differentials of the hit
-// (Igehy 1999): in camera space the eye is at the origin and the ray through image-plane point
-// (cx, cy) runs along d = (cx, cy, 1), so P = P.z d, and moving the image point by e moves the hit,
-// within its tangent plane, by P.z (e - d (Ng . e) / (Ng . d)). That motion is then written in
-// dPdu and dPdv (least squares). A change beyond the whole parameter range (at the pole, where
-// dPdu vanishes, and edge-on, where Ng . d does) is taken as the whole range, 1.
-void footprint_of(const Hit& h, float cell_x, float cell_y, float out[4]) {
-    const Vec3 d = h.P * rsl::safe_div(1.0f, h.P.z);
-    const float nd = rsl::dot(h.Ng, d);
-    const float a = rsl::dot(h.dPdu, h.dPdu), b = rsl::dot(h.dPdu, h.dPdv), c = rsl::dot(h.dPdv, h.dPdv);
-    const float det = a * c - b * b;
-    for (int axis = 0; axis < 2; ++axis) {
-        const Vec3 e = axis == 0 ? Vec3(cell_x, 0.0f, 0.0f) : Vec3(0.0f, cell_y, 0.0f);
-        const Vec3 dP = (e - d * rsl::safe_div(rsl::dot(h.Ng, e), nd)) * h.P.z;
-        const float pu = rsl::dot(h.dPdu, dP), pv = rsl::dot(h.dPdv, dP);
-        float du = 1.0f, dv = 1.0f;
-        if (det > 1e-12f * a * c) {
-            du = (c * pu - b * pv) / det;
-            dv = (a * pv - b * pu) / det;
-        } else {
-            if (a > 0) du = pu / a;
-            if (c > 0) dv = pv / c;
-        }
-        auto bound = [](float x) { return std::isfinite(x) ? std::clamp(x, -1.0f, 1.0f) : 1.0f; };
-        out[2 * axis] = bound(du);
-        out[2 * axis + 1] = bound(dv);
-    }
 }
 
 // The maps the shaders see: the host's files, plus the skybox as "raytrace". A file is looked up
@@ -374,22 +226,6 @@ private:
     bool m_lit = false;
 };
 
-void set_triple(float* g, int lane, const Vec3& v) {
-    g[lane] = v.x;
-    g[lane + N] = v.y;
-    g[lane + 2 * N] = v.z;
-}
-
-struct Worker {
-    std::unique_ptr<Vm> surface;
-    std::unique_ptr<Vm> displacement;
-    std::vector<std::unique_ptr<Vm>> lights;
-    std::vector<std::vector<float>> light_L;  // toward the light, per light
-    std::unique_ptr<Atmosphere> atmosphere;
-    Services surface_services;
-    Services light_services;
-    Worker(const View& v, bool sphere) : surface_services(v, false, sphere), light_services(v, true, sphere) {}
-};
 
 // Sets the instance's parameter values. Point, vector and normal values are given in the shader's
 // own space (`current_from_shader`: the object's for a surface, the world's for a light), as
@@ -425,9 +261,436 @@ bool apply_params(Vm& vm, const ShaderInstance& s, const Mat4& current_from_shad
     return true;
 }
 
+
+// The globals a surface, displacement or atmosphere binds (null: the shader does not use it),
+// looked up by name once per VM, not per grid.
+struct SurfaceSlots {
+    float *P, *N, *Ng, *I, *dPdu, *dPdv, *Cs, *Os, *Ci, *Oi, *u, *v, *s, *t, *du, *dv, *E, *ncomps;
+    template <class F> static SurfaceSlots find(F&& slot) {
+        return {slot("P"),  slot("N"),  slot("Ng"), slot("I"), slot("dPdu"), slot("dPdv"), slot("Cs"), slot("Os"), slot("Ci"),
+                slot("Oi"), slot("u"),  slot("v"),  slot("s"), slot("t"),    slot("du"),   slot("dv"), slot("E"),  slot("ncomps")};
+    }
+};
+
+// A light shader's globals, likewise.
+struct LightSlots {
+    float *Ps, *P, *N, *Ng, *L, *Cl, *Ol, *E;
+    static LightSlots find(Vm& vm) {
+        return {vm.global("Ps"), vm.global("P"), vm.global("N"), vm.global("Ng"),
+                vm.global("L"),  vm.global("Cl"), vm.global("Ol"), vm.global("E")};
+    }
+};
+
+// A register's lanes from the grid's (registers are component-major, kLanes apart).
+void copy_lanes(float* g, const float (*from)[N], int lanes) {
+    if (g)
+        for (int c = 0; c < 3; ++c) std::copy_n(from[c], lanes, g + c * N);
+}
+void copy_lanes(float* g, const float* from, int lanes) {
+    if (g) std::copy_n(from, lanes, g);
+}
+void fill_lanes(float* g, const Vec3& value, int lanes) {
+    if (g)
+        for (int c = 0; c < 3; ++c) std::fill_n(g + c * N, lanes, value[c]);
+}
+
+// globals: the surface's (or a displacement's or an atmosphere's) globals from the grid's hits,
+// written straight into its registers.
+void bind_globals(const SurfaceSlots& g, const stage::Hits& h, int lanes) {
+    copy_lanes(g.P, h.P, lanes);
+    copy_lanes(g.N, h.N, lanes);
+    copy_lanes(g.Ng, h.Ng, lanes);
+    copy_lanes(g.I, h.P, lanes);
+    copy_lanes(g.dPdu, h.dPdu, lanes);
+    copy_lanes(g.dPdv, h.dPdv, lanes);
+    fill_lanes(g.Cs, Vec3(1.0f), lanes);
+    fill_lanes(g.Os, Vec3(1.0f), lanes);
+    fill_lanes(g.Ci, Vec3(0.0f), lanes);
+    fill_lanes(g.Oi, Vec3(1.0f), lanes);
+    copy_lanes(g.u, h.u, lanes);
+    copy_lanes(g.v, h.v, lanes);
+    copy_lanes(g.s, h.u, lanes);
+    copy_lanes(g.t, h.v, lanes);
+    copy_lanes(g.du, h.du, lanes);
+    copy_lanes(g.dv, h.dv, lanes);
+    if (g.E) g.E[0] = g.E[1] = g.E[2] = 0.0f;
+    if (g.ncomps) g.ncomps[0] = 3.0f;
+}
+
+// What the renderer shares between its workers: the frame, the scene, and the results so far.
+struct Shared {
+    const RenderOptions& o;
+    const View& view;
+    const ShaderInstance* surface;
+    const NativeSurface* native;
+    const std::vector<ShaderInstance>& lights;
+    const SceneMaps& maps;
+    const CameraSpaces& spaces;
+    const SceneQueries& queries;
+    const stage::RayFrame frame;
+    const stage::GaussianWeights gaussian_weights;
+    struct Aov {
+        uint32_t reg;
+        int comps;
+    };
+    std::vector<Aov> aovs;
+    size_t naov = 0;
+    Vec3 bg;
+    bool gaussian = false;
+    int apron = 0, core = kTile, tiles_x = 0, tx0 = 0, ty0 = 0, crop_tiles_x = 0, tiles = 0;
+    float cell_x = 0, cell_y = 0;
+    Vec3 ray_dx, ray_dy;
+    Image& out;
+    std::chrono::nanoseconds read_cost{};
+
+    std::atomic<int> next{0};
+    std::atomic<bool> failed{false};
+    std::mutex mutex;
+    int done = 0;             // guarded by mutex
+    std::string first_error;  // guarded by mutex
+    std::atomic<uint64_t> samples{0}, instructions{0}, grids{0}, nonfinite{0};
+    std::string first_nonfinite;               // guarded by mutex
+    std::atomic<bool> nonfinite_noted{false};  // first_nonfinite is set: no thread looks again
+    uint64_t printed = 0, print_dropped = 0;   // guarded by mutex
+    std::vector<std::string> warnings;         // guarded by mutex
+    std::atomic<int64_t> surface_ns{0}, displacement_ns{0}, atmosphere_ns{0};  // RenderStats::*_seconds
+    VmProfile profile;                                                         // guarded by mutex
+
+    Shared(const RenderOptions& opt, const View& v, const ShaderInstance* s, const NativeSurface* n,
+           const std::vector<ShaderInstance>& l, const SceneMaps& m, const CameraSpaces& sp, const SceneQueries& q, Image& image)
+        : o(opt), view(v), surface(s), native(n), lights(l), maps(m), spaces(sp), queries(q), frame(opt, v),
+          gaussian_weights(frame, opt.spp), out(image) {}
+
+    bool fail(const std::string& error) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (first_error.empty()) first_error = error;
+        failed = true;
+        return false;
+    }
+};
+
+// One thread's state: its VMs and their globals' slots, and every buffer a grid and a tile need,
+// allocated once here and reused.
+struct Worker {
+    Shared& sh;
+    const RenderOptions& o;
+    std::unique_ptr<Vm> surface;
+    std::unique_ptr<Vm> displacement;
+    std::vector<std::unique_ptr<Vm>> lights;
+    std::vector<LightSlots> light_slots;
+    std::vector<std::vector<float>> light_L;  // toward the light, per light
+    std::unique_ptr<Atmosphere> atmosphere;
+    Services surface_services;
+    Services light_services;
+    SurfaceSlots surface_slots{}, displacement_slots{}, atmosphere_slots{};
+    std::vector<float> native_globals;  // a native surface's globals (no VM registers)
+
+    stage::Rays rays;
+    stage::Hits hits;
+    stage::Samples samples;
+    stage::Film film;
+    float behind[3][N];  // what each lane sees past the object
+    std::vector<TextureLookup> sky_query;
+    std::vector<int> sky_lanes;
+    std::vector<float> sky_rgb = std::vector<float>(3 * N);
+    std::vector<float> lane_aov;
+    // The grid being shaded (what the light stage needs when the surface asks for light).
+    int tw = 0, th = 0, lanes = 0;
+    uint32_t seed = 0;
+    std::chrono::nanoseconds light_time{};
+
+    Worker(Shared& s)
+        : sh(s), o(s.o), surface_services(s.view, false, s.o.object != Object::Plane),
+          light_services(s.view, true, s.o.object != Object::Plane), film(s.naov), lane_aov(N * s.naov) {}
+
+    bool init();
+    bool run_tile(int job);
+    bool shade(int sample, int x0, int y0);
+    std::string run_lights();
+    void report(Vm& vm, int sample, int x0, int y0);
+};
+
+bool Worker::init() {
+    std::string err;
+    for (Services* s : {&surface_services, &light_services}) {
+        s->m_noise = o.noise;
+        s->m_textures = &sh.maps;
+        s->m_format[0] = static_cast<float>(o.width);
+        s->m_format[1] = static_cast<float>(o.height);
+        s->m_object_name = o.object == Object::Sphere ? "sphere" : o.object == Object::Plane ? "plane" : "sphere+plane";
+        s->m_spaces = &sh.spaces;
+        s->m_scene = &sh.queries;
+        s->m_pixel_filter = o.filter == Filter::Gaussian ? "gaussian" : "box";
+        // Each lane's footprint, which the VMs read.
+        s->m_footprint = Footprint{hits.foot[0], hits.foot[1], hits.foot[2], hits.foot[3], hits.foot[4], hits.foot[5]};
+    }
+    const View& view = sh.view;
+    if (sh.surface) {
+        surface = Vm::create(sh.surface->program, err, &surface_services);
+        light_services.m_surface = surface.get();
+        if (!surface || !apply_params(*surface, *sh.surface, view.camera_from_object, err)) return sh.fail(err);
+        surface->set_instruction_budget(o.instruction_budget);
+        surface->set_check_nonfinite(o.check_nonfinite);
+        surface->set_profiling(o.profile);
+        surface_slots = SurfaceSlots::find([&](const char* name) { return surface->global(name); });
+    } else {
+        // A native surface reads its globals from these buffers instead of VM registers.
+        native_globals.assign(24 * N, 0.0f);
+        surface_slots = SurfaceSlots::find([&](std::string_view name) -> float* {
+            static constexpr std::string_view kTriples[] = {"P", "N", "Ng", "I", "Ci", "Oi"};
+            for (size_t k = 0; k < 6; ++k)
+                if (name == kTriples[k]) return native_globals.data() + k * 3 * N;
+            static constexpr std::string_view kFloats[] = {"s", "t", "u", "v", "du", "dv"};
+            for (size_t k = 0; k < 6; ++k)
+                if (name == kFloats[k]) return native_globals.data() + (18 + k) * N;
+            return nullptr;
+        });
+    }
+    if (o.displacement) {
+        displacement = Vm::create(o.displacement->program, err, &surface_services);
+        if (!displacement || !apply_params(*displacement, *o.displacement, view.camera_from_object, err)) return sh.fail(err);
+        displacement->set_instruction_budget(o.instruction_budget);
+        displacement->set_check_nonfinite(o.check_nonfinite);
+        surface_services.m_displacement = light_services.m_displacement = displacement.get();
+        displacement_slots = SurfaceSlots::find([&](const char* name) { return displacement->global(name); });
+    }
+    if (o.atmosphere) {
+        atmosphere = Atmosphere::create(*o.atmosphere, surface_services, [&](Vm& vm, std::string& e) {
+            return apply_params(vm, *o.atmosphere, view.camera_from_world, e);
+        }, err);
+        if (!atmosphere) return sh.fail(err);
+        atmosphere->vm().set_instruction_budget(o.instruction_budget);
+        atmosphere->vm().set_check_nonfinite(o.check_nonfinite);
+        atmosphere_slots = SurfaceSlots::find([&](const char* name) { return atmosphere->vm().global(name); });
+    }
+    for (const auto& l : sh.lights) {
+        auto vm = Vm::create(l.program, err, &light_services);
+        if (!vm || !apply_params(*vm, l, view.camera_from_world, err)) return sh.fail(err);
+        vm->set_instruction_budget(o.instruction_budget);
+        vm->set_check_nonfinite(o.check_nonfinite);
+        light_slots.push_back(LightSlots::find(*vm));
+        lights.push_back(std::move(vm));
+        light_L.emplace_back(3 * N, 0.0f);
+    }
+    // Lights run for a grid only if the surface asks for light; their time is not the surface's.
+    surface_services.m_light_runner = [this]() -> std::string {
+        auto lights_start = thread_cpu_time();
+        std::string lights_error = run_lights();
+        light_time += thread_cpu_time() - lights_start + sh.read_cost;
+        return lights_error;
+    };
+    return true;
+}
+
+// lights: every light shader on the grid's hits, its globals bound from them; the surface sees
+// L reversed (toward the light) and Cl.
+std::string Worker::run_lights() {
+    static const std::vector<float> zeros(3 * N, 0.0f);
+    for (size_t k = 0; k < lights.size(); ++k) {
+        Vm& lv = *lights[k];
+        const LightSlots& g = light_slots[k];
+        copy_lanes(g.Ps, hits.P, lanes);
+        copy_lanes(g.P, hits.P, lanes);
+        copy_lanes(g.N, hits.N, lanes);
+        copy_lanes(g.Ng, hits.Ng, lanes);
+        fill_lanes(g.L, Vec3(0.0f), lanes);
+        fill_lanes(g.Cl, Vec3(0.0f), lanes);
+        fill_lanes(g.Ol, Vec3(0.0f), lanes);
+        if (g.E) g.E[0] = g.E[1] = g.E[2] = 0.0f;
+        std::string lerr;
+        if (!lv.run(tw, th, lerr, hits.mask, seed)) return lerr;
+        std::vector<float>& toward = light_L[k];
+        for (int c = 0; c < 3; ++c) {
+            float* t = toward.data() + c * N;
+            if (g.L) {
+                const float* L = g.L + c * N;
+                for (int l = 0; l < lanes; ++l) t[l] = -L[l];
+            } else {
+                std::fill_n(t, lanes, 0.0f);
+            }
+        }
+        const std::string* category = lv.param_string("__category");
+        surface_services.m_values.push_back(LightValues{toward.data(), g.Cl ? g.Cl : zeros.data(),
+                                                        category ? std::string_view(*category) : std::string_view(), &lv});
+    }
+    return {};
+}
+
+// What a shader of this worker left from the grid: printf output (passed on up to the limit),
+// warnings (each once), and with check_nonfinite the first NaN or infinity it made.
+void Worker::report(Vm& vm, int sample, int x0, int y0) {
+    std::string text = vm.take_output();
+    std::vector<std::string> found = vm.take_warnings();
+    const Vm::NonFinite* f = o.check_nonfinite && !sh.nonfinite_noted ? vm.first_nonfinite() : nullptr;
+    if (text.empty() && found.empty() && !f) return;
+    std::lock_guard<std::mutex> lock(sh.mutex);
+    size_t room = sh.printed < o.print_limit ? static_cast<size_t>(o.print_limit - sh.printed) : 0;
+    size_t n = std::min(room, text.size());
+    if (n > 0) {
+        if (o.print) o.print(std::string_view(text).substr(0, n));
+        else std::fwrite(text.data(), 1, n, stdout);
+    }
+    sh.printed += n;
+    sh.print_dropped += text.size() - n;
+    for (auto& m : found)
+        if (std::find(sh.warnings.begin(), sh.warnings.end(), m) == sh.warnings.end()) sh.warnings.push_back(std::move(m));
+    if (f && !sh.nonfinite_noted) {
+        sh.nonfinite_noted = true;
+        const bc::Program& p = vm.program();
+        sh.first_nonfinite = fmt::format("pixel ({}, {}), sample {}: shader '{}'{}{}: {} with {}", x0 + f->lane % tw, y0 + f->lane / tw,
+                                         sample, p.str(p.name), f->where.empty() ? "" : " at ", f->where, f->instruction, f->values);
+    }
+}
+
+// shade: the displacement, the surface (which may run the lights) and the atmosphere on the
+// grid's hits. False once the render has failed.
+bool Worker::shade(int sample, int x0, int y0) {
+    std::string err;
+    if (displacement) {
+        Vm& dv = *displacement;
+        bind_globals(displacement_slots, hits, lanes);
+        auto start = thread_cpu_time();
+        if (!dv.run(tw, th, err, hits.mask, seed)) return sh.fail(err);
+        sh.displacement_ns += (thread_cpu_time() - start).count();
+        // What the displacement left in P and N is the surface's P and N.
+        for (int c = 0; c < 3; ++c)
+            for (int l = 0; l < lanes; ++l) {
+                if (!hits.mask[l]) continue;
+                if (displacement_slots.P) hits.P[c][l] = displacement_slots.P[l + c * N];
+                if (displacement_slots.N) hits.N[c][l] = displacement_slots.N[l + c * N];
+            }
+    }
+    bind_globals(surface_slots, hits, lanes);
+    surface_services.begin_grid();
+    // Time in the surface shader, less the light shaders it runs (the same VMs whether the
+    // surface is a VM or native): what a VM/native ratio compares.
+    light_time = {};
+    auto surface_start = thread_cpu_time();
+    if (surface) {
+        if (!surface->run(tw, th, err, hits.mask, seed)) return sh.fail(err);
+        sh.instructions += surface->executed();
+    } else {
+        NativeGrid g;
+        const SurfaceSlots& s = surface_slots;
+        g.n = lanes;
+        g.mask = hits.mask;
+        g.P = s.P;
+        g.N = s.N;
+        g.Ng = s.Ng;
+        g.I = s.I;
+        g.s = s.s;
+        g.t = s.t;
+        g.Ci = s.Ci;
+        g.Oi = s.Oi;
+        g.lights = [&]() -> const std::vector<LightValues>& { return surface_services.lights(); };
+        g.width = tw;
+        g.height = th;
+        g.u = s.u;
+        g.v = s.v;
+        g.du = s.du;
+        g.dv = s.dv;
+        g.services = &surface_services;
+        (*sh.native)(g);
+    }
+    sh.surface_ns += std::max<int64_t>((thread_cpu_time() - surface_start - light_time - sh.read_cost).count(), 0);
+    if (!surface_services.m_light_error.empty()) return sh.fail(surface_services.m_light_error);
+    if (atmosphere) {
+        // The atmosphere along the eye ray, after the surface (P, I, E as the surface's).
+        bind_globals(atmosphere_slots, hits, lanes);
+        auto atmosphere_start = thread_cpu_time();
+        bool ran = atmosphere->run(tw, th, hits.mask, surface_slots.Ci, surface_slots.Oi, seed, err);
+        sh.atmosphere_ns += (thread_cpu_time() - atmosphere_start).count();
+        if (!ran || !(err = surface_services.m_light_error).empty()) return sh.fail(err);
+    }
+    ++sh.grids;
+    if (displacement) report(*displacement, sample, x0, y0);
+    if (surface) report(*surface, sample, x0, y0);
+    if (atmosphere) report(atmosphere->vm(), sample, x0, y0);
+    for (const auto& lv : lights) report(*lv, sample, x0, y0);
+    return true;
+}
+
+// One tile: its grids (one per sample stratum) through rays, hit, globals, shade and film, then
+// the tile's pixels into the image. False once the render has failed.
+bool Worker::run_tile(int job) {
+    const int tile_col = sh.tx0 + job % sh.crop_tiles_x, tile_row = sh.ty0 + job / sh.crop_tiles_x;
+    const int tile = tile_row * sh.tiles_x + tile_col;
+    const int cx0 = tile_col * sh.core, cy0 = tile_row * sh.core;  // the core pixels this tile writes
+    const int cw = std::min(sh.core, o.width - cx0), ch = std::min(sh.core, o.height - cy0);
+    const int x0 = std::max(0, cx0 - sh.apron), y0 = std::max(0, cy0 - sh.apron);  // the grid's pixels
+    tw = std::min(o.width, cx0 + sh.core + sh.apron) - x0;
+    th = std::min(o.height, cy0 + sh.core + sh.apron) - y0;
+    lanes = tw * th;
+    film.begin(cx0, cy0, cw, ch);
+    for (int sample = 0; sample < o.spp; ++sample) {
+        if (o.cancel && o.cancel->load(std::memory_order_relaxed)) return sh.fail("cancelled");
+        seed = static_cast<uint32_t>(tile * o.spp + sample);
+        stage::camera_rays(sh.frame, x0, y0, tw, th, sample, rays);
+        stage::hit(sh.view, o.object, rays, hits);
+        const bool any = hits.any;
+        if (any) {
+            stage::footprint(rays, sh.cell_x, sh.cell_y, hits);
+            if (!shade(sample, x0, y0)) return false;
+        }
+        const float* ci = any ? surface_slots.Ci : nullptr;
+        const float* oi = any ? surface_slots.Oi : nullptr;
+        if (any && atmosphere) {
+            ci = atmosphere->ci(ci);
+            oi = atmosphere->oi(oi);
+        }
+        for (int c = 0; c < 3; ++c) std::fill_n(behind[c], lanes, sh.bg[c]);
+        if (!o.environment.empty()) {
+            // The sky behind each lane that shows it: a miss, or a hit the surface left partly
+            // transparent (an opaque hit needs no lookup).
+            sky_lanes.clear();
+            sky_query.clear();
+            for (int l = 0; l < lanes; ++l) {
+                if (hits.mask[l] && (!oi || (oi[l] == 1 && oi[l + N] == 1 && oi[l + 2 * N] == 1))) continue;
+                sky_lanes.push_back(l);
+                TextureLookup at;
+                for (int c = 0; c < 3; ++c) {
+                    at.R[c] = rays.d[c][l];
+                    at.dRdx[c] = sh.ray_dx[c];
+                    at.dRdy[c] = sh.ray_dy[c];
+                }
+                sky_query.push_back(at);
+            }
+            std::string sky_error;
+            if (!sky_query.empty() && !sh.maps.sky(static_cast<int>(sky_query.size()), sky_query.data(), sky_rgb.data(), sky_error))
+                return sh.fail(fmt::format("environment map '{}': {}", o.environment, sky_error));
+            for (size_t k = 0; k < sky_lanes.size(); ++k)
+                for (int c = 0; c < 3; ++c) behind[c][sky_lanes[k]] = sky_rgb[3 * k + static_cast<size_t>(c)];
+        }
+        uint64_t shaded = 0, bad = 0;
+        stage::composite(hits.mask, lanes, ci, oi, behind, samples, shaded, bad);
+        sh.samples += shaded;
+        sh.nonfinite += bad;
+        const float* aov = nullptr;
+        if (sh.naov > 0) {
+            size_t k = 0;
+            for (const Shared::Aov& a : sh.aovs) {
+                const float* data = surface ? surface->reg_data(a.reg) : nullptr;
+                for (int comp = 0; comp < a.comps; ++comp, ++k)
+                    for (int l = 0; l < lanes; ++l)
+                        lane_aov[static_cast<size_t>(l) * sh.naov + k] = hits.mask[l] && data ? data[l + comp * N] : 0.0f;
+            }
+            aov = lane_aov.data();
+        }
+        if (sh.gaussian) stage::accumulate_gaussian(sh.gaussian_weights, rays, sample, x0, y0, tw, lanes, samples, aov, film);
+        else stage::accumulate_box(lanes, samples, aov, film);
+    }
+    stage::write_tile(film, o.filter, o.spp, sh.bg, sh.out);
+    if (o.progress) {
+        std::lock_guard<std::mutex> lock(sh.mutex);
+        o.progress(++sh.done, sh.tiles);
+    }
+    return true;
+}
+
 }  // namespace
 
 namespace {
+
 
 bool render_any(const ShaderInstance* surface, const NativeSurface* native, const std::vector<ShaderInstance>& lights,
                 const RenderOptions& o, Image& out, RenderStats& stats, std::string& error) {
@@ -435,7 +698,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
         error = "the image size, samples per pixel and threads must all be at least 1";
         return false;
     }
-    const View view = make_view(o);
+    const View view = stage::make_view(o);
     auto edge = [](int size, float f) { return std::clamp(static_cast<int>(std::ceil(static_cast<double>(size) * f)), 0, size); };
     const int wx0 = edge(o.width, o.crop[0]), wx1 = edge(o.width, o.crop[1]);
     const int wy0 = edge(o.height, o.crop[2]), wy1 = edge(o.height, o.crop[3]);
@@ -448,8 +711,6 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     // each pixel: its tiles have 12x12-pixel cores inside 16x16 grids that reach 2 pixels beyond.
     const bool gaussian = o.filter == Filter::Gaussian;
     const int apron = gaussian ? 2 : 0, core = kTile - 2 * apron;
-    constexpr float kRadius = 1.5f, kAlpha = 2.0f;
-    const float tail = std::exp(-kAlpha * kRadius * kRadius);
     const int tiles_x = (o.width + core - 1) / core;
     const int tx0 = wx0 / core, tx1 = (wx1 - 1) / core, ty0 = wy0 / core, ty1 = (wy1 - 1) / core;
     const int crop_tiles_x = tx1 - tx0 + 1;
@@ -480,11 +741,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     out.rgb.assign(static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * 3, 0.0f);
     out.alpha.assign(static_cast<size_t>(out.width) * static_cast<size_t>(out.height), 0.0f);
     // AOVs: output varying parameters, read from their registers after each grid.
-    struct Aov {
-        uint32_t reg;
-        int comps;
-    };
-    std::vector<Aov> aovs;
+    std::vector<Shared::Aov> aovs;
     out.aov_names.clear();
     for (const auto& name : o.aovs) {
         const bc::Param* found = nullptr;
@@ -505,7 +762,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
             error = fmt::format("--aov {}: only float and triple parameters can be written as channels", name);
             return false;
         }
-        aovs.push_back(Aov{found->reg, comps});
+        aovs.push_back(Shared::Aov{found->reg, comps});
         if (comps == 1) out.aov_names.push_back(name);
         else
             for (const char* c : {".x", ".y", ".z"}) out.aov_names.push_back(name + c);
@@ -550,22 +807,27 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     const Vec3 ray_dx = view.right * (2 * scale * (aspect >= 1 ? aspect : 1) / static_cast<float>(o.width));
     const Vec3 ray_dy = view.up * (-2 * scale / (aspect >= 1 ? 1 : aspect) / static_cast<float>(o.height));
 
-    std::atomic<int> next{0};
-    int done = 0;  // guarded by error_mutex
-    std::mutex error_mutex;
-    std::string first_error;
-    std::atomic<uint64_t> samples{0}, instructions{0}, grids{0}, nonfinite{0};
-    std::string first_nonfinite;  // guarded by error_mutex
-    std::atomic<bool> nonfinite_noted{false};  // first_nonfinite is set: no thread looks again
-    uint64_t printed = 0, print_dropped = 0;  // guarded by error_mutex
-    std::vector<std::string> warnings;        // guarded by error_mutex
-    std::atomic<int64_t> surface_ns{0}, displacement_ns{0}, atmosphere_ns{0};  // RenderStats::*_seconds
-    const std::chrono::nanoseconds read_cost = cpu_read_cost();
-    auto t0 = std::chrono::steady_clock::now();
 
-    VmProfile profile;  // guarded by error_mutex
-    auto work = [&]() {
-        Worker w(view, o.object != Object::Plane);
+    Shared sh(o, view, surface, native, lights, maps, spaces, queries, out);
+    sh.aovs = std::move(aovs);
+    sh.naov = naov;
+    sh.bg = bg;
+    sh.gaussian = gaussian;
+    sh.apron = apron;
+    sh.core = core;
+    sh.tiles_x = tiles_x;
+    sh.tx0 = tx0;
+    sh.ty0 = ty0;
+    sh.crop_tiles_x = crop_tiles_x;
+    sh.tiles = tiles;
+    sh.cell_x = cell_x;
+    sh.cell_y = cell_y;
+    sh.ray_dx = ray_dx;
+    sh.ray_dy = ray_dy;
+    sh.read_cost = cpu_read_cost();
+    auto t0 = std::chrono::steady_clock::now();
+    auto work = [&sh]() {
+        auto w = std::make_unique<Worker>(sh);
         // The thread's profile joins the render's when the thread is done, however it ends.
         struct JoinProfile {
             const std::unique_ptr<Vm>& vm;
@@ -576,422 +838,12 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                 std::lock_guard<std::mutex> lock(mutex);
                 into.merge(vm->profile());
             }
-        } join_profile{w.surface, profile, error_mutex};
-        std::string err;
-        for (Services* s : {&w.surface_services, &w.light_services}) {
-            s->m_noise = o.noise;
-            s->m_textures = &maps;
-            s->m_format[0] = static_cast<float>(o.width);
-            s->m_format[1] = static_cast<float>(o.height);
-            s->m_object_name = o.object == Object::Sphere ? "sphere" : o.object == Object::Plane ? "plane" : "sphere+plane";
-            s->m_spaces = &spaces;
-            s->m_scene = &queries;
-            s->m_pixel_filter = o.filter == Filter::Gaussian ? "gaussian" : "box";
-        }
-        if (surface) {
-            w.surface = Vm::create(surface->program, err, &w.surface_services);
-            w.light_services.m_surface = w.surface.get();
-            if (!w.surface || !apply_params(*w.surface, *surface, view.camera_from_object, err)) {
-                std::lock_guard<std::mutex> lock(error_mutex);
-                if (first_error.empty()) first_error = err;
-                return;
-            }
-            w.surface->set_instruction_budget(o.instruction_budget);
-            w.surface->set_check_nonfinite(o.check_nonfinite);
-            w.surface->set_profiling(o.profile);
-        }
-        if (o.displacement) {
-            w.displacement = Vm::create(o.displacement->program, err, &w.surface_services);
-            if (!w.displacement || !apply_params(*w.displacement, *o.displacement, view.camera_from_object, err)) {
-                std::lock_guard<std::mutex> lock(error_mutex);
-                if (first_error.empty()) first_error = err;
-                return;
-            }
-            w.displacement->set_instruction_budget(o.instruction_budget);
-            w.displacement->set_check_nonfinite(o.check_nonfinite);
-            w.surface_services.m_displacement = w.light_services.m_displacement = w.displacement.get();
-        }
-        if (o.atmosphere) {
-            w.atmosphere = Atmosphere::create(*o.atmosphere, w.surface_services, [&](Vm& vm, std::string& e) {
-                return apply_params(vm, *o.atmosphere, view.camera_from_world, e);
-            }, err);
-            if (!w.atmosphere) {
-                std::lock_guard<std::mutex> lock(error_mutex);
-                if (first_error.empty()) first_error = err;
-                return;
-            }
-            w.atmosphere->vm().set_instruction_budget(o.instruction_budget);
-            w.atmosphere->vm().set_check_nonfinite(o.check_nonfinite);
-        }
-        // A native surface reads its globals from these buffers instead of VM registers.
-        std::vector<float> nbuf(24 * N, 0.0f);
-        auto native_slot = [&](std::string_view name) -> float* {
-            static constexpr std::string_view kNames[] = {"P", "N", "Ng", "I", "Ci", "Oi"};
-            for (size_t k = 0; k < 6; ++k)
-                if (name == kNames[k]) return nbuf.data() + k * 3 * N;
-            static constexpr std::string_view kFloats[] = {"s", "t", "u", "v", "du", "dv"};
-            for (size_t k = 0; k < 6; ++k)
-                if (name == kFloats[k]) return nbuf.data() + (18 + k) * N;
-            return nullptr;
-        };
-        auto slot = [&](std::string_view name) -> float* { return w.surface ? w.surface->global(name) : native_slot(name); };
-        for (const auto& l : lights) {
-            auto vm = Vm::create(l.program, err, &w.light_services);
-            if (!vm || !apply_params(*vm, l, view.camera_from_world, err)) {
-                std::lock_guard<std::mutex> lock(error_mutex);
-                if (first_error.empty()) first_error = err;
-                return;
-            }
-            vm->set_instruction_budget(o.instruction_budget);
-            vm->set_check_nonfinite(o.check_nonfinite);
-            w.lights.push_back(std::move(vm));
-            w.light_L.emplace_back(3 * N, 0.0f);
-        }
-        std::vector<Hit> hits(N);
-        uint8_t mask[N];
-        // Each lane's footprint (Footprint's ux, vx, uy, vy, cx, cy, N lanes each), which the VMs read.
-        std::vector<float> foot(6 * N, 0.0f);
-        for (Services* s : {&w.surface_services, &w.light_services})
-            s->m_footprint = Footprint{foot.data(),         foot.data() + N,     foot.data() + 2 * N,
-                                       foot.data() + 3 * N, foot.data() + 4 * N, foot.data() + 5 * N};
-        std::vector<Vec3> behind(N, bg);                       // what each lane sees past the object
-        std::vector<TextureLookup> sky_at(N), sky_query;  // every lane's ray; those looked up
-        std::vector<int> sky_lanes;
-        std::vector<float> sky_rgb(3 * N);
+        } join_profile{w->surface, sh.profile, sh.mutex};
+        if (!w->init()) return;
         while (true) {
-            int job = next++;
-            if (job >= tiles || !first_error.empty()) return;
-            int tile_col = tx0 + job % crop_tiles_x, tile_row = ty0 + job / crop_tiles_x;
-            int tile = tile_row * tiles_x + tile_col;
-            int cx0 = tile_col * core, cy0 = tile_row * core;  // the core pixels this tile writes
-            int cw = std::min(core, o.width - cx0), ch = std::min(core, o.height - cy0);
-            int x0 = std::max(0, cx0 - apron), y0 = std::max(0, cy0 - apron);  // the grid's pixels
-            int tw = std::min(o.width, cx0 + core + apron) - x0, th = std::min(o.height, cy0 + core + apron) - y0;
-            std::vector<Vec3> sum(static_cast<size_t>(cw * ch), Vec3(0.0f));
-            std::vector<float> weight(static_cast<size_t>(cw * ch), 0.0f);
-            std::vector<float> alpha_sum(static_cast<size_t>(cw * ch), 0.0f);
-            std::vector<float> aov_sum(static_cast<size_t>(cw * ch) * naov, 0.0f);
-            std::vector<float> lane_aov(naov);
-            std::vector<float> film_x(N), film_y(N);  // each lane's sample position, in pixels
-            for (int sample = 0; sample < o.spp; ++sample) {
-                if (o.cancel && o.cancel->load(std::memory_order_relaxed)) {
-                    std::lock_guard<std::mutex> lock(error_mutex);
-                    if (first_error.empty()) first_error = "cancelled";
-                    return;
-                }
-                int stx = sample % sx, sty = sample / sx;
-                int lanes = tw * th;
-                for (int j = 0; j < th; ++j)
-                    for (int i = 0; i < tw; ++i) {
-                        int px = x0 + i, py = y0 + j, lane = j * tw + i;
-                        float jx = 0.5f, jy = 0.5f;
-                        if (o.spp > 1 && o.jitter) {
-                            uint32_t pix = static_cast<uint32_t>(py * o.width + px);
-                            jx = hash_unit(hash3(o.seed, pix, static_cast<uint32_t>(sample) * 2));
-                            jy = hash_unit(hash3(o.seed, pix, static_cast<uint32_t>(sample) * 2 + 1));
-                        }
-                        film_x[static_cast<size_t>(lane)] = static_cast<float>(px) + (static_cast<float>(stx) + jx) / static_cast<float>(sx);
-                        film_y[static_cast<size_t>(lane)] = static_cast<float>(py) + (static_cast<float>(sty) + jy) / static_cast<float>(sy);
-                        float fx = film_x[static_cast<size_t>(lane)] / static_cast<float>(o.width);
-                        float fy = film_y[static_cast<size_t>(lane)] / static_cast<float>(o.height);
-                        float cx = (2 * fx - 1) * scale * (aspect >= 1 ? aspect : 1);
-                        float cy = (1 - 2 * fy) * scale / (aspect >= 1 ? 1 : aspect);
-                        Vec3 dir = rsl::normalize(view.forward + view.right * cx + view.up * cy);
-                        hits[static_cast<size_t>(lane)] = intersect(view, o.object, dir);
-                        mask[lane] = hits[static_cast<size_t>(lane)].hit ? 1 : 0;
-                        if (mask[lane]) {
-                            float f[4];
-                            footprint_of(hits[static_cast<size_t>(lane)], cell_x, cell_y, f);
-                            for (int k = 0; k < 4; ++k) foot[static_cast<size_t>(k * N + lane)] = f[k];
-                            // The stratum's centre from the sample, in cells.
-                            foot[static_cast<size_t>(4 * N + lane)] = 0.5f - jx;
-                            foot[static_cast<size_t>(5 * N + lane)] = 0.5f - jy;
-                        }
-                        if (!o.environment.empty()) {
-                            TextureLookup& l = sky_at[static_cast<size_t>(lane)];
-                            for (int c = 0; c < 3; ++c) {
-                                l.R[c] = dir[c];
-                                l.dRdx[c] = ray_dx[c];
-                                l.dRdy[c] = ray_dy[c];
-                            }
-                        }
-                    }
-                bool any = false;
-                for (int l = 0; l < lanes; ++l) any |= mask[l] != 0;
-                if (any) {
-                    // du, dv: how far u and v reach across the sample's footprint (the length
-                    // of their change along the image's two axes, so filterwidth(u) == du).
-                    auto step = [&](int l, bool along_u) {
-                        float x = foot[static_cast<size_t>((along_u ? 0 : 1) * N + l)];
-                        float y = foot[static_cast<size_t>((along_u ? 2 : 3) * N + l)];
-                        return std::sqrt(x * x + y * y);
-                    };
-                    // The surface's globals (and first a displacement's, through its own slots).
-                    auto bind = [&](auto&& slot_of) {
-                        auto fill3 = [&](const char* name, auto get) {
-                            if (float* g = slot_of(name))
-                                for (int l = 0; l < lanes; ++l) set_triple(g, l, get(hits[static_cast<size_t>(l)]));
-                        };
-                        auto fill1 = [&](const char* name, auto get) {
-                            if (float* g = slot_of(name))
-                                for (int l = 0; l < lanes; ++l) g[l] = get(l);
-                        };
-                    fill3("P", [](const Hit& h) { return h.P; });
-                    fill3("N", [](const Hit& h) { return h.N; });
-                    fill3("Ng", [](const Hit& h) { return h.Ng; });
-                    fill3("I", [](const Hit& h) { return h.P; });
-                    fill3("dPdu", [](const Hit& h) { return h.dPdu; });
-                    fill3("dPdv", [](const Hit& h) { return h.dPdv; });
-                    fill3("Cs", [](const Hit&) { return Vec3(1.0f); });
-                    fill3("Os", [](const Hit&) { return Vec3(1.0f); });
-                    fill3("Ci", [](const Hit&) { return Vec3(0.0f); });
-                    fill3("Oi", [](const Hit&) { return Vec3(1.0f); });
-                    fill1("u", [&](int l) { return hits[static_cast<size_t>(l)].u; });
-                    fill1("v", [&](int l) { return hits[static_cast<size_t>(l)].v; });
-                    fill1("s", [&](int l) { return hits[static_cast<size_t>(l)].u; });
-                    fill1("t", [&](int l) { return hits[static_cast<size_t>(l)].v; });
-                    fill1("du", [&](int l) { return step(l, true); });
-                    fill1("dv", [&](int l) { return step(l, false); });
-                    if (float* e = slot_of("E")) e[0] = e[1] = e[2] = 0.0f;
-                    if (float* n = slot_of("ncomps")) n[0] = 3.0f;
-                    };
-                    if (w.displacement) {
-                        Vm& dv = *w.displacement;
-                        bind([&](std::string_view name) { return dv.global(name); });
-                        auto start = thread_cpu_time();
-                        if (!dv.run(tw, th, err, mask, static_cast<uint32_t>(tile * o.spp + sample))) {
-                            std::lock_guard<std::mutex> lock(error_mutex);
-                            if (first_error.empty()) first_error = err;
-                            return;
-                        }
-                        displacement_ns += (thread_cpu_time() - start).count();
-                        // What the displacement left in P and N is the surface's P and N.
-                        const float* P = dv.global("P");
-                        const float* Nn = dv.global("N");
-                        for (int l = 0; l < lanes; ++l) {
-                            if (!mask[l]) continue;
-                            Hit& h = hits[static_cast<size_t>(l)];
-                            if (P) h.P = Vec3(P[l], P[l + N], P[l + 2 * N]);
-                            if (Nn) h.N = Vec3(Nn[l], Nn[l + N], Nn[l + 2 * N]);
-                        }
-                    }
-                    bind(slot);
-                    // Lights run for this grid only if the surface asks for light.
-                    w.surface_services.begin_grid();
-                    // Time in the surface shader, less the light shaders it runs (the same VMs
-                    // whether the surface is a VM or native): what a VM/native ratio compares.
-                    std::chrono::nanoseconds light_time{};
-                    auto run_lights = [&]() -> std::string {
-                        for (size_t k = 0; k < w.lights.size(); ++k) {
-                            Vm& lv = *w.lights[k];
-                            auto lfill3 = [&](const char* name, auto get) {
-                                if (float* g = lv.global(name))
-                                    for (int l = 0; l < lanes; ++l) set_triple(g, l, get(hits[static_cast<size_t>(l)]));
-                            };
-                            lfill3("Ps", [](const Hit& h) { return h.P; });
-                            lfill3("P", [](const Hit& h) { return h.P; });
-                            lfill3("N", [](const Hit& h) { return h.N; });
-                            lfill3("Ng", [](const Hit& h) { return h.Ng; });
-                            lfill3("L", [](const Hit&) { return Vec3(0.0f); });
-                            lfill3("Cl", [](const Hit&) { return Vec3(0.0f); });
-                            lfill3("Ol", [](const Hit&) { return Vec3(0.0f); });
-                            if (float* e = lv.global("E")) e[0] = e[1] = e[2] = 0.0f;
-                            std::string lerr;
-                            if (!lv.run(tw, th, lerr, mask, static_cast<uint32_t>(tile))) return lerr;
-                            // The light's L runs from the light to the surface; the surface sees it reversed.
-                            const float* L = lv.global("L");
-                            const float* Cl = lv.global("Cl");
-                            std::vector<float>& toward = w.light_L[k];
-                            std::fill(toward.begin(), toward.end(), 0.0f);
-                            if (L)
-                                for (int c = 0; c < 3; ++c)
-                                    for (int l = 0; l < lanes; ++l) toward[static_cast<size_t>(c * N + l)] = -L[c * N + l];
-                            static const std::vector<float> zeros(3 * N, 0.0f);
-                            const std::string* category = lv.param_string("__category");
-                            w.surface_services.m_values.push_back(
-                                LightValues{toward.data(), Cl ? Cl : zeros.data(),
-                                            category ? std::string_view(*category) : std::string_view(), &lv});
-                        }
-                        return {};
-                    };
-                    w.surface_services.m_light_runner = [&]() -> std::string {
-                        auto lights_start = thread_cpu_time();
-                        std::string lights_error = run_lights();
-                        light_time += thread_cpu_time() - lights_start + read_cost;
-                        return lights_error;
-                    };
-                    auto surface_start = thread_cpu_time();
-                    if (w.surface) {
-                        if (!w.surface->run(tw, th, err, mask, static_cast<uint32_t>(tile * o.spp + sample))) {
-                            std::lock_guard<std::mutex> lock(error_mutex);
-                            if (first_error.empty()) first_error = err;
-                            return;
-                        }
-                        instructions += w.surface->executed();
-                    } else {
-                        NativeGrid g;
-                        g.n = lanes;
-                        g.mask = mask;
-                        g.P = slot("P");
-                        g.N = slot("N");
-                        g.Ng = slot("Ng");
-                        g.I = slot("I");
-                        g.s = slot("s");
-                        g.t = slot("t");
-                        g.Ci = slot("Ci");
-                        g.Oi = slot("Oi");
-                        g.lights = [&]() -> const std::vector<LightValues>& { return w.surface_services.lights(); };
-                        g.width = tw;
-                        g.height = th;
-                        g.u = slot("u");
-                        g.v = slot("v");
-                        g.du = slot("du");
-                        g.dv = slot("dv");
-                        g.services = &w.surface_services;
-                        (*native)(g);
-                    }
-                    surface_ns += std::max<int64_t>((thread_cpu_time() - surface_start - light_time - read_cost).count(), 0);
-                    if (!w.surface_services.m_light_error.empty()) {
-                        std::lock_guard<std::mutex> lock(error_mutex);
-                        if (first_error.empty()) first_error = w.surface_services.m_light_error;
-                        return;
-                    }
-                    if (w.atmosphere) {
-                        // The atmosphere along the eye ray, after the surface (P, I, E as the surface's).
-                        bind([&](std::string_view name) { return w.atmosphere->vm().global(name); });
-                        auto atmosphere_start = thread_cpu_time();
-                        bool ran = w.atmosphere->run(tw, th, mask, slot("Ci"), slot("Oi"), static_cast<uint32_t>(tile * o.spp + sample), err);
-                        atmosphere_ns += (thread_cpu_time() - atmosphere_start).count();
-                        if (!ran || !(err = w.surface_services.m_light_error).empty()) {
-                            std::lock_guard<std::mutex> lock(error_mutex);
-                            if (first_error.empty()) first_error = err;
-                            return;
-                        }
-                    }
-                    ++grids;
-                    // What each shader of this worker left from the grid: printf output (passed on
-                    // up to the limit), warnings (each once), and with check_nonfinite the first
-                    // NaN or infinity it made.
-                    auto report = [&](Vm& vm) {
-                        std::string text = vm.take_output();
-                        std::vector<std::string> found = vm.take_warnings();
-                        const Vm::NonFinite* f = o.check_nonfinite && !nonfinite_noted ? vm.first_nonfinite() : nullptr;
-                        if (text.empty() && found.empty() && !f) return;
-                        std::lock_guard<std::mutex> lock(error_mutex);
-                        size_t room = printed < o.print_limit ? static_cast<size_t>(o.print_limit - printed) : 0;
-                        size_t n = std::min(room, text.size());
-                        if (n > 0) {
-                            if (o.print) o.print(std::string_view(text).substr(0, n));
-                            else std::fwrite(text.data(), 1, n, stdout);
-                        }
-                        printed += n;
-                        print_dropped += text.size() - n;
-                        for (auto& m : found)
-                            if (std::find(warnings.begin(), warnings.end(), m) == warnings.end()) warnings.push_back(std::move(m));
-                        if (f && !nonfinite_noted) {
-                            nonfinite_noted = true;
-                            const bc::Program& p = vm.program();
-                            first_nonfinite = fmt::format("pixel ({}, {}), sample {}: shader '{}'{}{}: {} with {}", x0 + f->lane % tw,
-                                                          y0 + f->lane / tw, sample, p.str(p.name), f->where.empty() ? "" : " at ",
-                                                          f->where, f->instruction, f->values);
-                        }
-                    };
-                    if (w.displacement) report(*w.displacement);
-                    if (w.surface) report(*w.surface);
-                    if (w.atmosphere) report(w.atmosphere->vm());
-                    for (const auto& lv : w.lights) report(*lv);
-                }
-                const float* ci = any ? slot("Ci") : nullptr;
-                const float* oi = any ? slot("Oi") : nullptr;
-                if (any && w.atmosphere) {
-                    ci = w.atmosphere->ci(ci);
-                    oi = w.atmosphere->oi(oi);
-                }
-                if (!o.environment.empty()) {
-                    // The sky behind each lane that shows it: a miss, or a hit the surface left
-                    // partly transparent (an opaque hit needs no lookup).
-                    sky_lanes.clear();
-                    sky_query.clear();
-                    for (int l = 0; l < lanes; ++l) {
-                        if (mask[l] && (!oi || (oi[l] == 1 && oi[l + N] == 1 && oi[l + 2 * N] == 1))) continue;
-                        sky_lanes.push_back(l);
-                        sky_query.push_back(sky_at[static_cast<size_t>(l)]);
-                    }
-                    std::string sky_error;
-                    if (!sky_query.empty() && !maps.sky(static_cast<int>(sky_query.size()), sky_query.data(), sky_rgb.data(), sky_error)) {
-                        std::lock_guard<std::mutex> lock(error_mutex);
-                        if (first_error.empty()) first_error = fmt::format("environment map '{}': {}", o.environment, sky_error);
-                        return;
-                    }
-                    for (size_t k = 0; k < sky_lanes.size(); ++k)
-                        behind[static_cast<size_t>(sky_lanes[k])] = Vec3(sky_rgb[3 * k], sky_rgb[3 * k + 1], sky_rgb[3 * k + 2]);
-                }
-                for (int l = 0; l < lanes; ++l) {
-                    const Vec3& back = behind[static_cast<size_t>(l)];
-                    Vec3 c = back;
-                    float alpha = 0.0f;
-                    if (mask[l]) {
-                        Vec3 col = ci ? Vec3(ci[l], ci[l + N], ci[l + 2 * N]) : Vec3(0.0f);
-                        Vec3 op = oi ? Vec3(oi[l], oi[l + N], oi[l + 2 * N]) : Vec3(1.0f);
-                        c = col + (Vec3(1.0f) - op) * back;
-                        alpha = (op.x + op.y + op.z) / 3.0f;
-                        ++samples;
-                        if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z) || !std::isfinite(alpha)) {
-                            c = Vec3(0.0f);  // counted and reported, never carried into the image
-                            alpha = 0.0f;
-                            ++nonfinite;
-                        }
-                    }
-                    int px = x0 + l % tw, py = y0 + l / tw;
-                    size_t k = 0;
-                    for (const Aov& a : aovs) {
-                        const float* data = mask[l] && w.surface ? w.surface->reg_data(a.reg) : nullptr;
-                        for (int comp = 0; comp < a.comps; ++comp) lane_aov[k++] = data ? data[l + comp * N] : 0.0f;
-                    }
-                    if (!gaussian) {
-                        size_t q = static_cast<size_t>((py - cy0) * cw + (px - cx0));
-                        sum[q] += c;
-                        alpha_sum[q] += alpha;
-                        for (size_t a = 0; a < naov; ++a) aov_sum[q * naov + a] += lane_aov[a];
-                        continue;
-                    }
-                    float fxs = film_x[static_cast<size_t>(l)], fys = film_y[static_cast<size_t>(l)];
-                    for (int qy = std::max(cy0, py - 2); qy <= std::min(cy0 + ch - 1, py + 2); ++qy)
-                        for (int qx = std::max(cx0, px - 2); qx <= std::min(cx0 + cw - 1, px + 2); ++qx) {
-                            float dx = fxs - (static_cast<float>(qx) + 0.5f), dy = fys - (static_cast<float>(qy) + 0.5f);
-                            float d2 = dx * dx + dy * dy;
-                            if (d2 >= kRadius * kRadius) continue;
-                            float wgt = std::exp(-kAlpha * d2) - tail;
-                            size_t q = static_cast<size_t>((qy - cy0) * cw + (qx - cx0));
-                            sum[q] += c * wgt;
-                            alpha_sum[q] += alpha * wgt;
-                            weight[q] += wgt;
-                            for (size_t a = 0; a < naov; ++a) aov_sum[q * naov + a] += lane_aov[a] * wgt;
-                        }
-                }
-            }
-            float inv = 1.0f / static_cast<float>(o.spp);
-            for (int j = 0; j < ch; ++j)
-                for (int i = 0; i < cw; ++i) {
-                    int px = cx0 + i, py = cy0 + j;
-                    if (px < wx0 || px >= wx1 || py < wy0 || py >= wy1) continue;
-                    size_t q = static_cast<size_t>(j * cw + i);
-                    Vec3 c = gaussian ? (weight[q] > 0 ? sum[q] / weight[q] : bg) : sum[q] * inv;
-                    size_t at = (static_cast<size_t>(py - wy0) * static_cast<size_t>(out.width) + static_cast<size_t>(px - wx0)) * 3;
-                    out.rgb[at] = c.x;
-                    out.rgb[at + 1] = c.y;
-                    out.rgb[at + 2] = c.z;
-                    size_t pixel = at / 3;
-                    out.alpha[pixel] = gaussian ? (weight[q] > 0 ? alpha_sum[q] / weight[q] : 0.0f) : alpha_sum[q] * inv;
-                    for (size_t a = 0; a < naov; ++a) {
-                        float v = aov_sum[q * naov + a];
-                        out.aov[pixel * naov + a] = gaussian ? (weight[q] > 0 ? v / weight[q] : 0.0f) : v * inv;
-                    }
-                }
-            if (o.progress) {
-                std::lock_guard<std::mutex> lock(error_mutex);
-                o.progress(++done, tiles);
-            }
+            int job = sh.next++;
+            if (job >= sh.tiles || sh.failed) return;
+            if (!w->run_tile(job)) return;
         }
     };
     std::vector<std::thread> pool;
@@ -999,7 +851,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     work();
     for (auto& t : pool) t.join();
     stats.imager_seconds = 0;
-    if (o.imager && first_error.empty()) {
+    if (o.imager && sh.first_error.empty()) {
         ImagerContext imager;
         imager.services = [&]() -> std::unique_ptr<ShadingServices> {
             auto s = std::make_unique<Services>(view, true, false);
@@ -1012,34 +864,35 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
         };
         imager.setup = [&](Vm& vm, std::string& e) { return apply_params(vm, *o.imager, view.camera_from_world, e); };
         // The imager adds its warnings, NaNs and dropped printf output to these.
-        stats.warnings = warnings;
-        stats.first_nonfinite = first_nonfinite;
+        stats.warnings = sh.warnings;
+        stats.first_nonfinite = sh.first_nonfinite;
         stats.nonfinite_samples = 0;
         stats.print_dropped = 0;
-        run_imager(*o.imager, imager, o, out, stats, first_error);
-        warnings = stats.warnings;
-        first_nonfinite = stats.first_nonfinite;
-        nonfinite += stats.nonfinite_samples;
-        print_dropped += stats.print_dropped;
+        run_imager(*o.imager, imager, o, out, stats, sh.first_error);
+        sh.warnings = stats.warnings;
+        sh.first_nonfinite = stats.first_nonfinite;
+        sh.nonfinite += stats.nonfinite_samples;
+        sh.print_dropped += stats.print_dropped;
     }
     stats.shade_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    stats.samples = samples;
-    stats.instructions = instructions;
-    stats.grids = grids;
-    stats.surface_seconds = static_cast<double>(surface_ns.load()) * 1e-9;
-    stats.displacement_seconds = static_cast<double>(displacement_ns.load()) * 1e-9;
-    stats.atmosphere_seconds = static_cast<double>(atmosphere_ns.load()) * 1e-9;
-    stats.nonfinite_samples = nonfinite;
-    stats.print_dropped = print_dropped;
-    stats.warnings = warnings;
-    stats.first_nonfinite = first_nonfinite;
-    stats.profile = std::move(profile);
-    if (!first_error.empty()) {
-        error = first_error;
+    stats.samples = sh.samples;
+    stats.instructions = sh.instructions;
+    stats.grids = sh.grids;
+    stats.surface_seconds = static_cast<double>(sh.surface_ns.load()) * 1e-9;
+    stats.displacement_seconds = static_cast<double>(sh.displacement_ns.load()) * 1e-9;
+    stats.atmosphere_seconds = static_cast<double>(sh.atmosphere_ns.load()) * 1e-9;
+    stats.nonfinite_samples = sh.nonfinite;
+    stats.print_dropped = sh.print_dropped;
+    stats.warnings = sh.warnings;
+    stats.first_nonfinite = sh.first_nonfinite;
+    stats.profile = std::move(sh.profile);
+    if (!sh.first_error.empty()) {
+        error = sh.first_error;
         return false;
     }
     return true;
 }
+
 
 }  // namespace
 

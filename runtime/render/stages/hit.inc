@@ -1,0 +1,234 @@
+// hit: the rays against the object, the parametrisation, dPdu and dPdv, and the footprints
+// (included once per SIMD target by stages/lanes.cpp).
+
+enum : uint8_t { kMiss = 0, kSphere = 1, kSquare = 2, kGround = 3 };
+
+// Where each ray meets the square (object space is the world's), or kMiss.
+void meet_square(const Vec3& o, const Rays& rays, uint8_t* shape, float (*po)[kLanes]) {
+    const int n = rays.lanes;
+    for (int l = 0; l < n; ++l) {
+        const float dx = rays.d[0][l], dy = rays.d[1][l], dz = rays.d[2][l];
+        const float t = -o.z / dz;
+        const float x = o.x + dx * t, y = o.y + dy * t, z = o.z + dz * t;
+        const bool in = !(std::fabs(dz) < 1e-12f) & !(t <= 0) & !((x < -1) | (x > 1) | (y < -1) | (y > 1));
+        shape[l] = in ? kSquare : kMiss;
+        po[0][l] = x;
+        po[1][l] = y;
+        po[2][l] = z;
+    }
+}
+
+// Where each ray meets the unit sphere first (t > 0), or kMiss; with the ground, Scene::nearest's
+// choice between the two. Object space: world (x, y, z) is object (x, -z, y).
+template <bool kWithGround>
+void meet_sphere(const Vec3& o, const Rays& rays, uint8_t* shape, float (*po)[kLanes]) {
+    const int n = rays.lanes;
+    const float c = lane::dot(o, o) - 1.0f;
+    for (int l = 0; l < n; ++l) {
+        const Vec3 d(rays.d[0][l], rays.d[1][l], rays.d[2][l]);
+        // |o + t d|^2 = 1, nearest t > 0 (d is a unit vector).
+        const float b = lane::dot(o, d);
+        const float disc = b * b - c;
+        const float root = std::sqrt(disc < 0 ? 0.0f : disc);
+        const float t0 = -b - root;
+        const float t = t0 <= 0 ? -b + root : t0;
+        bool sphere = !(disc < 0) & !(t <= 0);
+        float x = o.x + d.x * t, y = o.y + d.y * t, z = o.z + d.z * t;
+        if constexpr (kWithGround) {
+            // Scene::nearest: the sphere's roots with d . d, then the ground if it is nearer.
+            const float a = lane::dot(d, d);
+            const float ndisc = b * b - a * c;
+            const float r = std::sqrt(ndisc < 0 ? 0.0f : ndisc);
+            const float r0 = (-b - r) / a, r1 = (-b + r) / a;
+            const bool ok = (ndisc >= 0) & (a > 0);
+            const bool near0 = ok & (r0 > 0) & (r0 < __builtin_inff());
+            const bool near1 = ok & !near0 & (r1 > 0) & (r1 < __builtin_inff());
+            const float best = near0 ? r0 : near1 ? r1 : __builtin_inff();
+            const float gt = (Scene::kGroundY - o.y) / d.y;
+            const float gx = o.x + d.x * gt, gy = o.y + d.y * gt, gz = o.z + d.z * gt;
+            const bool ground = (d.y != 0.0f) & (gt > 0) & (gt < best) & (std::fabs(gx) <= Scene::kGroundHalf) &
+                                (std::fabs(gz) <= Scene::kGroundHalf);
+            sphere = sphere & !ground & (near0 | near1);
+            x = ground ? gx : x;
+            y = ground ? gy : y;
+            z = ground ? gz : z;
+            shape[l] = sphere ? kSphere : ground ? kGround : kMiss;
+        } else {
+            shape[l] = sphere ? kSphere : kMiss;
+        }
+        po[0][l] = x;
+        po[1][l] = -z;
+        po[2][l] = y;
+    }
+}
+
+// The hits' globals from where the rays met the shapes: on the square (kSquare) or on the sphere
+// and the ground.
+template <bool kSquareOnly>
+void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po)[kLanes], Hits& out) {
+    constexpr bool square = kSquareOnly;
+    // The sphere's parametrisation: u from the longitude, v from the latitude, and the sines and
+    // cosines of both that dPdu and dPdv need.
+    alignas(64) float su[kLanes], sv[kLanes], ct[kLanes], st[kLanes], cp[kLanes], sp[kLanes];
+    if constexpr (!square) sphere_angles(n, shape, po, su, sv, ct, st, cp, sp);
+    // What the flat shapes have the same over the grid: their tangents and normal, in camera space.
+    const float g = Scene::kGroundHalf;
+    const Mat4& cfo = view.camera_from_object;
+    const Mat4& ofc = view.object_from_camera;
+    const Vec3 flat_dpdu = lane::transform_vector(cfo, square ? Vec3(2, 0, 0) : Vec3(2 * g, 0, 0));
+    const Vec3 flat_dpdv = lane::transform_vector(cfo, square ? Vec3(0, -2, 0) : Vec3(0, 2 * g, 0));
+    const Vec3 flat_n = lane::normalize(lane::transform_normal_by_inverse(ofc, square ? Vec3(0, 0, -1) : Vec3(0, 0, 1)));
+    // Small loops, each of which the compiler vectorises. P first, and u and v.
+    // With the last column (0, 0, 0, 1), the homogeneous w is 1 (or 0 from a NaN), and
+    // transform_point's division leaves x, y and z as they are: the affine form is exact.
+    const bool affine = cfo[0][3] == 0.0f && cfo[1][3] == 0.0f && cfo[2][3] == 0.0f && cfo[3][3] == 1.0f;
+    if (affine) {
+        for (int c = 0; c < 3; ++c) {
+            const float m0 = cfo[0][c], m1 = cfo[1][c], m2 = cfo[2][c], m3 = cfo[3][c];
+            float* to = out.P[c];
+            for (int l = 0; l < n; ++l) to[l] = lane::saturate(po[0][l] * m0 + po[1][l] * m1 + po[2][l] * m2 + m3);
+        }
+    } else {
+        for (int l = 0; l < n; ++l) {
+            const Vec3 P = rsl::transform_point(cfo, Vec3(po[0][l], po[1][l], po[2][l]));
+            out.P[0][l] = P.x;
+            out.P[1][l] = P.y;
+            out.P[2][l] = P.z;
+        }
+    }
+    for (int l = 0; l < n; ++l) {
+        const float x = po[0][l], y = po[1][l];
+        out.u[l] = square ? (x + 1) * 0.5f : (x + g) / (2 * g);
+        out.v[l] = square ? (1 - y) * 0.5f : (y + g) / (2 * g);
+    }
+    if constexpr (square) {
+        for (int c = 0; c < 3; ++c)
+            for (int l = 0; l < n; ++l) {
+                out.N[c][l] = flat_n[c];
+                out.dPdu[c][l] = flat_dpdu[c];
+                out.dPdv[c][l] = flat_dpdv[c];
+            }
+    } else {
+        // The sphere's lanes: its normal, and dPdu and dPdv from the angles; the ground's are flat.
+        alignas(64) float nrm[3][kLanes];
+        for (int l = 0; l < n; ++l) {
+            const Vec3 p = rsl::normalize(Vec3(po[0][l], po[1][l], po[2][l]));
+            nrm[0][l] = p.x;
+            nrm[1][l] = p.y;
+            nrm[2][l] = p.z;
+        }
+        for (int l = 0; l < n; ++l) {
+            const Vec3 q = lane::transform_normal_by_inverse(ofc, Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
+            nrm[0][l] = q.x;
+            nrm[1][l] = q.y;
+            nrm[2][l] = q.z;
+        }
+        for (int l = 0; l < n; ++l) {
+            const bool round = shape[l] == kSphere;
+            const Vec3 N = rsl::normalize(Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
+            out.N[0][l] = round ? N.x : flat_n.x;
+            out.N[1][l] = round ? N.y : flat_n.y;
+            out.N[2][l] = round ? N.z : flat_n.z;
+        }
+        for (int l = 0; l < n; ++l) {
+            const bool round = shape[l] == kSphere;
+            out.u[l] = round ? su[l] : out.u[l];
+            out.v[l] = round ? sv[l] : out.v[l];
+        }
+        for (int l = 0; l < n; ++l) {
+            const bool round = shape[l] == kSphere;
+            const Vec3 dpdu = lane::transform_vector(cfo, Vec3(-ct[l] * sp[l], ct[l] * cp[l], 0.0f) * (2 * kPi));
+            out.dPdu[0][l] = round ? dpdu.x : flat_dpdu.x;
+            out.dPdu[1][l] = round ? dpdu.y : flat_dpdu.y;
+            out.dPdu[2][l] = round ? dpdu.z : flat_dpdu.z;
+        }
+        for (int l = 0; l < n; ++l) {
+            const bool round = shape[l] == kSphere;
+            const Vec3 dpdv = lane::transform_vector(cfo, Vec3(-st[l] * cp[l], -st[l] * sp[l], ct[l]) * kPi);
+            out.dPdv[0][l] = round ? dpdv.x : flat_dpdv.x;
+            out.dPdv[1][l] = round ? dpdv.y : flat_dpdv.y;
+            out.dPdv[2][l] = round ? dpdv.z : flat_dpdv.z;
+        }
+    }
+    // The misses: mask 0 and zeros.
+    int hits = 0;
+    for (int l = 0; l < n; ++l) {
+        const bool in = shape[l] != kMiss;
+        hits += in ? 1 : 0;
+        out.mask[l] = in ? 1 : 0;
+    }
+    for (int c = 0; c < 3; ++c)
+        for (int l = 0; l < n; ++l) {
+            const bool in = shape[l] != kMiss;
+            out.P[c][l] = in ? out.P[c][l] : 0.0f;
+            out.N[c][l] = in ? out.N[c][l] : 0.0f;
+            out.Ng[c][l] = out.N[c][l];
+            out.dPdu[c][l] = in ? out.dPdu[c][l] : 0.0f;
+            out.dPdv[c][l] = in ? out.dPdv[c][l] : 0.0f;
+        }
+    for (int l = 0; l < n; ++l) {
+        const bool in = shape[l] != kMiss;
+        out.u[l] = in ? out.u[l] : 0.0f;
+        out.v[l] = in ? out.v[l] : 0.0f;
+    }
+    out.any = hits > 0;
+}
+
+void hit(const View& view, Object object, const Rays& rays, Hits& out) {
+    alignas(64) uint8_t shape[kLanes];
+    alignas(64) float po[3][kLanes];
+    if (object == Object::Plane) {
+        meet_square(view.pos, rays, shape, po);
+        hit_globals<true>(view, rays.lanes, shape, po, out);
+    } else {
+        if (object == Object::SpherePlane) meet_sphere<true>(view.pos, rays, shape, po);
+        else meet_sphere<false>(view.pos, rays, shape, po);
+        hit_globals<false>(view, rays.lanes, shape, po, out);
+    }
+}
+
+// How u and v change across a sample's share of the image (its cell: `cell_x` by `cell_y`
+// image-plane units, the pixel divided among the strata), from the ray differentials of the hit
+// (Igehy 1999): in camera space the eye is at the origin and the ray through image-plane point
+// (cx, cy) runs along d = (cx, cy, 1), so P = P.z d, and moving the image point by e moves the hit,
+// within its tangent plane, by P.z (e - d (Ng . e) / (Ng . d)). That motion is then written in
+// dPdu and dPdv (least squares). A change beyond the whole parameter range (at the pole, where
+// dPdu vanishes, and edge-on, where Ng . d does) is taken as the whole range, 1.
+void footprint(const Rays& rays, float cell_x, float cell_y, Hits& h) {
+    const int n = rays.lanes;
+    // Finite: clamped to the whole range; not finite: the whole range.
+    const auto bound = [](float x) {
+        const float c = x < -1.0f ? -1.0f : (1.0f < x ? 1.0f : x);
+        return std::fabs(x) <= FLT_MAX ? c : 1.0f;
+    };
+    const Vec3 ex(cell_x, 0.0f, 0.0f), ey(0.0f, cell_y, 0.0f);
+    for (int l = 0; l < n; ++l) {
+        const Vec3 P(h.P[0][l], h.P[1][l], h.P[2][l]);
+        const Vec3 Ng(h.Ng[0][l], h.Ng[1][l], h.Ng[2][l]);
+        const Vec3 dPdu(h.dPdu[0][l], h.dPdu[1][l], h.dPdu[2][l]);
+        const Vec3 dPdv(h.dPdv[0][l], h.dPdv[1][l], h.dPdv[2][l]);
+        const Vec3 d = P * rsl::safe_div(1.0f, P.z);
+        const float nd = rsl::dot(Ng, d);
+        const float a = rsl::dot(dPdu, dPdu), b = rsl::dot(dPdu, dPdv), c = rsl::dot(dPdv, dPdv);
+        const float det = a * c - b * b;
+        const bool solvable = det > 1e-12f * a * c;
+        const Vec3 dPx = (ex - d * rsl::safe_div(rsl::dot(Ng, ex), nd)) * P.z;
+        const Vec3 dPy = (ey - d * rsl::safe_div(rsl::dot(Ng, ey), nd)) * P.z;
+        const float pux = rsl::dot(dPdu, dPx), pvx = rsl::dot(dPdv, dPx);
+        const float puy = rsl::dot(dPdu, dPy), pvy = rsl::dot(dPdv, dPy);
+        const float ux = bound(solvable ? (c * pux - b * pvx) / det : a > 0 ? pux / a : 1.0f);
+        const float vx = bound(solvable ? (a * pvx - b * pux) / det : c > 0 ? pvx / c : 1.0f);
+        const float uy = bound(solvable ? (c * puy - b * pvy) / det : a > 0 ? puy / a : 1.0f);
+        const float vy = bound(solvable ? (a * pvy - b * puy) / det : c > 0 ? pvy / c : 1.0f);
+        h.foot[0][l] = ux;
+        h.foot[1][l] = vx;
+        h.foot[2][l] = uy;
+        h.foot[3][l] = vy;
+        h.foot[4][l] = 0.5f - rays.jx[l];
+        h.foot[5][l] = 0.5f - rays.jy[l];
+        // du, dv: how far u and v reach across the sample's footprint (the length of their change
+        // along the image's two axes, so filterwidth(u) == du).
+        h.du[l] = std::sqrt(ux * ux + uy * uy);
+        h.dv[l] = std::sqrt(vx * vx + vy * vy);
+    }
+}

@@ -1,0 +1,102 @@
+// The stages' lane loops (rays.inc, hit.inc, film.inc) compiled once per SIMD target, as the VM's
+// lane loops are (runtime/vm_internal.h), and the stage functions that pick the target's build.
+// With FMA contraction off and no library call between them, every build gives the same bits.
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+
+#include "runtime/hash.h"
+#include "runtime/render/pipeline.h"
+#include "runtime/render/scene.h"
+#include "runtime/render/stages/lane_math.h"
+#include "runtime/simd_internal.h"
+#include "runtime/target_region.h"
+
+namespace mortar::render::stage {
+
+namespace {
+
+// The sphere's parametrisation at the object-space points of the lanes whose shape is the sphere
+// (1): u = phi / 2pi from the longitude phi in [0, 2pi), v = (theta + pi/2) / pi from the latitude
+// theta, and cos and sin of both; zeros on the other lanes. The one place the hit stage calls
+// inverse trigonometry, so a vectorisable asin and atan2 replace libm's here alone.
+inline void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float* u, float* v, float* ct, float* st,
+                          float* cp, float* sp) {
+    for (int l = 0; l < n; ++l) {
+        if (shape[l] != 1) {
+            u[l] = v[l] = ct[l] = st[l] = cp[l] = sp[l] = 0.0f;
+            continue;
+        }
+        const float z = rsl::clamp(po[2][l], -1.0f, 1.0f);
+        const float theta = std::asin(z);  // latitude, -pi/2 at v = 0
+        float phi = std::atan2(po[1][l], po[0][l]);
+        if (phi < 0) phi += 2 * kPi;
+        u[l] = phi / (2 * kPi);
+        v[l] = (theta + kPi / 2) / kPi;
+        ct[l] = std::cos(theta);
+        st[l] = std::sin(theta);
+        cp[l] = std::cos(phi);
+        sp[l] = std::sin(phi);
+    }
+}
+
+}  // namespace
+
+namespace lanes_scalar {
+#include "runtime/render/stages/rays.inc"
+#include "runtime/render/stages/hit.inc"
+#include "runtime/render/stages/film.inc"
+}  // namespace lanes_scalar
+#ifdef MORTAR_LANES_X86
+MORTAR_TARGET_BEGIN(MORTAR_SET_SSE4)
+namespace lanes_sse4 {
+#include "runtime/render/stages/rays.inc"
+#include "runtime/render/stages/hit.inc"
+#include "runtime/render/stages/film.inc"
+}  // namespace lanes_sse4
+MORTAR_TARGET_END
+MORTAR_TARGET_BEGIN(MORTAR_SET_AVX2)
+namespace lanes_avx2 {
+#include "runtime/render/stages/rays.inc"
+#include "runtime/render/stages/hit.inc"
+#include "runtime/render/stages/film.inc"
+}  // namespace lanes_avx2
+MORTAR_TARGET_END
+MORTAR_TARGET_BEGIN(MORTAR_SET_AVX512)
+namespace lanes_avx512 {
+#include "runtime/render/stages/rays.inc"
+#include "runtime/render/stages/hit.inc"
+#include "runtime/render/stages/film.inc"
+}  // namespace lanes_avx512
+MORTAR_TARGET_END
+#endif
+
+// The build of `fn` for the target the kernels use (simd.h).
+#ifdef MORTAR_LANES_X86
+#define MORTAR_STAGE(fn, ...)                                         \
+    switch (simd::target_index()) {                                   \
+    case 1: return lanes_sse4::fn(__VA_ARGS__);                       \
+    case 2: return lanes_avx2::fn(__VA_ARGS__);                       \
+    case 3: return lanes_avx512::fn(__VA_ARGS__);                     \
+    default: return lanes_scalar::fn(__VA_ARGS__);                    \
+    }
+#else
+#define MORTAR_STAGE(fn, ...) return lanes_scalar::fn(__VA_ARGS__);
+#endif
+
+void camera_rays(const RayFrame& f, int x0, int y0, int tw, int th, int sample, Rays& out) {
+    MORTAR_STAGE(camera_rays, f, x0, y0, tw, th, sample, out)
+}
+void hit(const View& view, Object object, const Rays& rays, Hits& out) { MORTAR_STAGE(hit, view, object, rays, out) }
+void footprint(const Rays& rays, float cell_x, float cell_y, Hits& hits) {
+    MORTAR_STAGE(footprint, rays, cell_x, cell_y, hits)
+}
+void composite(const uint8_t* mask, int lanes, const float* ci, const float* oi, const float (*behind)[kLanes],
+               Samples& out, uint64_t& shaded, uint64_t& nonfinite) {
+    MORTAR_STAGE(composite, mask, lanes, ci, oi, behind, out, shaded, nonfinite)
+}
+void accumulate_box(int lanes, const Samples& s, const float* aov, Film& film) {
+    MORTAR_STAGE(accumulate_box, lanes, s, aov, film)
+}
+
+}  // namespace mortar::render::stage
