@@ -291,16 +291,73 @@ inline float sin(float x) noexcept {
 inline float cos(float x) noexcept { return detail::sin_or_cos(x, true); }
 /// Saturates (float arguments never land exactly on a pole, but the guard is kept).
 inline float tan(float x) noexcept { return detail::saturate(std::tan(detail::opaque(x))); }
-/// Rule: the argument is clamped to [-1, 1] first, so asin(1.0000001) == pi/2.
-inline float asin(float x) noexcept { return std::asin(detail::opaque(clamp(x, -1.0f, 1.0f))); }
-/// Rule: the argument is clamped to [-1, 1] first, so acos(-1.0000001) == pi.
-inline float acos(float x) noexcept { return std::acos(detail::opaque(clamp(x, -1.0f, 1.0f))); }
-/// Arc tangent of y, in [-pi/2, pi/2].
-inline float atan(float y) noexcept { return std::atan(detail::opaque(y)); }
-/// Arc tangent of y/x in (-pi, pi], by quadrant. Rule: atan(0, 0) == 0 for every sign of zero.
+namespace detail {
+
+/// atan(t) for t in [0, 1] (NaN passes through), in double: t = c + d with c = k/4 the nearest
+/// quarter, then atan(t) = atan(c) + atan(u) with u = (t - c)/(1 + t*c), |u| <= 1/8, whose Taylor
+/// series through u^13 leaves a relative error below 2e-14. The five atan(k/4) are selected, not
+/// looked up, so the lane loops vectorise it without gathers.
+inline double atan_unit(double t) noexcept {
+    constexpr double kRound = 0x1.8p52;
+    const double k = (t * 4.0 + kRound) - kRound;  // round(4t), exact for t in [0, 1]
+    const double c = k * 0.25;
+    const double u = (t - c) / (1.0 + t * c);
+    const double z = u * u;
+    constexpr double c3 = -1.0 / 3, c5 = 1.0 / 5, c7 = -1.0 / 7, c9 = 1.0 / 9, c11 = -1.0 / 11, c13 = 1.0 / 13;
+    const double series = u + u * z * (c3 + z * (c5 + z * (c7 + z * (c9 + z * (c11 + z * c13)))));
+    double base = 0.0;
+    base = k > 0.5 ? 0.2449786631268641541720825 : base;  // atan(1/4)
+    base = k > 1.5 ? 0.4636476090008061162142562 : base;  // atan(1/2)
+    base = k > 2.5 ? 0.6435011087932843868028092 : base;  // atan(3/4)
+    base = k > 3.5 ? 0.7853981633974483096156608 : base;  // atan(1) = pi/4
+    return base + series;
+}
+
+/// atan2(y, x) in double for arguments that are floats (so y/x neither overflows nor underflows):
+/// the smaller magnitude over the larger through atan_unit, then folded out by octant. Both
+/// infinite gives the diagonal; NaN gives NaN. The caller decides the two zeros.
+inline double atan2_of_floats(double y, double x) noexcept {
+    constexpr double kHalfPi = 1.570796326794896619231322, kPiD = 3.141592653589793238462643;
+    const double ay = std::fabs(y), ax = std::fabs(x);
+    const bool steep = ay > ax;
+    const double num = steep ? ax : ay, den = steep ? ay : ax;
+    const double t = ay == ax ? 1.0 : num / den;
+    const double a = atan_unit(t);
+    const double octant = steep ? kHalfPi - a : a;
+    const double half = x < 0.0 ? kPiD - octant : octant;
+    return std::copysign(half, y);
+}
+
+}  // namespace detail
+
+/// Our own (detail::atan_unit in double, one rounding to float), so the lane loops vectorise it and
+/// every target gives the same bits. Rule: the argument is clamped to [-1, 1] first, so
+/// asin(1.0000001) == pi/2. asin(-0) == -0; NaN gives NaN.
+inline float asin(float x) noexcept {
+    const double c = clamp(x, -1.0f, 1.0f);
+    const double s = std::sqrt((1.0 - c) * (1.0 + c));  // cos(asin(c)), exact factors
+    const float r = static_cast<float>(detail::atan2_of_floats(c, s));
+    return x != x ? x : r;
+}
+/// Our own, as asin. Rule: the argument is clamped to [-1, 1] first, so acos(-1.0000001) == pi.
+/// acos(1) == +0; NaN gives NaN.
+inline float acos(float x) noexcept {
+    const double c = clamp(x, -1.0f, 1.0f);
+    const double s = std::sqrt((1.0 - c) * (1.0 + c));
+    const float r = static_cast<float>(detail::atan2_of_floats(s, c));
+    return x != x ? x : r;
+}
+/// Arc tangent of y, in [-pi/2, pi/2]; our own, as asin. atan(-0) == -0, atan(+-Inf) == +-pi/2.
+inline float atan(float y) noexcept {
+    const float r = static_cast<float>(detail::atan2_of_floats(y, 1.0));
+    return y != y ? y : r;
+}
+/// Arc tangent of y/x in [-pi, pi], by quadrant; our own, as asin, with libm's signs and infinities
+/// (atan(-0, -1) == -pi, atan(Inf, -Inf) == 3pi/4). Rule: atan(0, 0) == 0 for every sign of zero.
 inline float atan(float y, float x) noexcept {
-    if (y == 0.0f && x == 0.0f) return 0.0f;
-    return std::atan2(detail::opaque(y), detail::opaque(x));
+    const float r = static_cast<float>(detail::atan2_of_floats(y, x));
+    const float nan_or_r = (x != x) ? x : ((y != y) ? y : r);
+    return (y == 0.0f && x == 0.0f) ? 0.0f : nan_or_r;
 }
 
 // ---------------------------------------------------------------------------------------------

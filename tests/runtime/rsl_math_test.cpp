@@ -363,6 +363,91 @@ TEST(RslMath, SinAndCosAreWithinOneUlpOfLongDoubleUpToTenToTheFive) {
     }
 }
 
+// asin, acos, atan and atan2 are the library's own (runtime/rsl_math.h, worked in double with one
+// rounding to float): within one ulp of long double everywhere, tiny and huge arguments included.
+TEST(RslMath, InverseTrigIsWithinOneUlpOfLongDouble) {
+    std::mt19937 rng(11);
+    // |got - want| in units of the float spacing at |want| (the smallest denormal at zero).
+    auto ulps = [](float got, long double want) {
+        const float w = std::fabs(static_cast<float>(want));
+        const float spacing =
+            w == 0.0f ? kDenormMin : (w < FLT_MAX ? std::nextafter(w, INFINITY) - w : w - std::nextafter(w, 0.0f));
+        return static_cast<double>(std::fabs(static_cast<long double>(got) - want) / spacing);
+    };
+    auto any_float = [&rng] {  // uniform over the bit patterns: every binade of either sign
+        for (;;) {
+            const std::uint32_t u = static_cast<std::uint32_t>(rng());
+            float f;
+            std::memcpy(&f, &u, sizeof f);
+            if (std::isfinite(f)) return f;
+        }
+    };
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    double asin_worst = 0, acos_worst = 0, atan_worst = 0, atan2_worst = 0;
+    for (int i = 0; i < 300000; ++i) {
+        const float x = unit(rng), w = unit(rng), y = any_float(), z = any_float();
+        asin_worst = std::max(asin_worst, ulps(rsl::asin(x), asinl(x)));
+        acos_worst = std::max(acos_worst, ulps(rsl::acos(x), acosl(x)));
+        atan_worst = std::max({atan_worst, ulps(rsl::atan(y), atanl(y)), ulps(rsl::atan(x), atanl(x))});
+        atan2_worst = std::max({atan2_worst, ulps(rsl::atan(y, z), atan2l(y, z)), ulps(rsl::atan(x, w), atan2l(x, w))});
+    }
+    // Next to +-1, where asin and acos are steepest, and every tiny binade.
+    for (float x = 1.0f, k = 0; k < 20000; ++k, x = std::nextafter(x, 0.0f))
+        for (float s : {x, -x}) {
+            asin_worst = std::max(asin_worst, ulps(rsl::asin(s), asinl(s)));
+            acos_worst = std::max(acos_worst, ulps(rsl::acos(s), acosl(s)));
+        }
+    for (float x = kDenormMin; x < 1e-3f; x = std::max(x * 1.37f, std::nextafter(x, 1.0f))) {
+        asin_worst = std::max(asin_worst, ulps(rsl::asin(x), asinl(x)));
+        atan_worst = std::max(atan_worst, ulps(rsl::atan(-x), atanl(-x)));
+    }
+    EXPECT_LE(asin_worst, 1.0);
+    EXPECT_LE(acos_worst, 1.0);
+    EXPECT_LE(atan_worst, 1.0);
+    EXPECT_LE(atan2_worst, 1.0);
+}
+
+// The special values as C99's Annex F (and glibc) gives them, the values being the floats nearest
+// the multiples of pi.
+TEST(RslMath, InverseTrigSpecialValuesFollowC99) {
+    const float inf = std::numeric_limits<float>::infinity();
+    const float pi = static_cast<float>(3.14159265358979323846264338327950288L);
+    const float half_pi = static_cast<float>(1.57079632679489661923132169163975144L);
+    const float quarter_pi = static_cast<float>(0.785398163397448309615660845819875721L);
+    const float three_quarter_pi = static_cast<float>(2.35619449019234492884698253745962716L);
+    EXPECT_TRUE(same_bits(rsl::asin(0.0f), 0.0f));
+    EXPECT_TRUE(same_bits(rsl::asin(-0.0f), -0.0f));
+    EXPECT_EQ(rsl::asin(1.0f), half_pi);
+    EXPECT_EQ(rsl::asin(-1.0f), -half_pi);
+    EXPECT_TRUE(same_bits(rsl::acos(1.0f), 0.0f));
+    EXPECT_EQ(rsl::acos(-1.0f), pi);
+    EXPECT_EQ(rsl::acos(0.0f), half_pi);
+    EXPECT_EQ(rsl::acos(-0.0f), half_pi);
+    EXPECT_TRUE(same_bits(rsl::atan(-0.0f), -0.0f));
+    EXPECT_EQ(rsl::atan(inf), half_pi);
+    EXPECT_EQ(rsl::atan(-inf), -half_pi);
+    EXPECT_EQ(rsl::atan(1.0f), quarter_pi);
+    EXPECT_TRUE(same_bits(rsl::atan(kDenormMin), kDenormMin));  // atan(x) ~ x - x^3/3
+    EXPECT_EQ(rsl::atan(0.0f, -1.0f), pi);
+    EXPECT_EQ(rsl::atan(-0.0f, -1.0f), -pi);
+    EXPECT_TRUE(same_bits(rsl::atan(-0.0f, 1.0f), -0.0f));
+    EXPECT_EQ(rsl::atan(1.0f, -0.0f), half_pi);
+    EXPECT_EQ(rsl::atan(-1.0f, 0.0f), -half_pi);
+    EXPECT_EQ(rsl::atan(inf, inf), quarter_pi);
+    EXPECT_EQ(rsl::atan(inf, -inf), three_quarter_pi);
+    EXPECT_EQ(rsl::atan(-inf, -inf), -three_quarter_pi);
+    EXPECT_EQ(rsl::atan(-inf, 5.0f), -half_pi);
+    EXPECT_TRUE(same_bits(rsl::atan(1.0f, inf), 0.0f));
+    EXPECT_TRUE(same_bits(rsl::atan(-1.0f, inf), -0.0f));
+    EXPECT_EQ(rsl::atan(1.0f, -inf), pi);
+    EXPECT_EQ(rsl::atan(-1.0f, -inf), -pi);
+    EXPECT_EQ(rsl::atan(FLT_MAX, kDenormMin), half_pi);
+    EXPECT_TRUE(same_bits(rsl::atan(kDenormMin, FLT_MAX), 0.0f));  // underflows
+    for (float nan_case : {rsl::asin(kNaN), rsl::acos(kNaN), rsl::atan(kNaN), rsl::atan(kNaN, 1.0f), rsl::atan(1.0f, kNaN),
+                           rsl::atan(kNaN, 0.0f), rsl::atan(0.0f, kNaN)})
+        EXPECT_TRUE(std::isnan(nan_case));
+}
+
 TEST(RslMath, AsinAndAcosClampTheirArgument) {
     EXPECT_EQ(rsl::asin(1.0000001f), rsl::asin(1.0f));
     EXPECT_NEAR(rsl::asin(1.0000001f), kPi / 2, 1e-6f);
