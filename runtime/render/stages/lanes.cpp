@@ -14,34 +14,6 @@
 
 namespace mortar::render::stage {
 
-namespace {
-
-// The sphere's parametrisation at the object-space points of the lanes whose shape is the sphere
-// (1): u = phi / 2pi from the longitude phi in [0, 2pi), v = (theta + pi/2) / pi from the latitude
-// theta, and cos and sin of both; zeros on the other lanes. The one place the hit stage calls
-// inverse trigonometry, so a vectorisable asin and atan2 replace libm's here alone.
-inline void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float* u, float* v, float* ct, float* st,
-                          float* cp, float* sp) {
-    for (int l = 0; l < n; ++l) {
-        if (shape[l] != 1) {
-            u[l] = v[l] = ct[l] = st[l] = cp[l] = sp[l] = 0.0f;
-            continue;
-        }
-        const float z = rsl::clamp(po[2][l], -1.0f, 1.0f);
-        const float theta = std::asin(z);  // latitude, -pi/2 at v = 0
-        float phi = std::atan2(po[1][l], po[0][l]);
-        if (phi < 0) phi += 2 * kPi;
-        u[l] = phi / (2 * kPi);
-        v[l] = (theta + kPi / 2) / kPi;
-        ct[l] = std::cos(theta);
-        st[l] = std::sin(theta);
-        cp[l] = std::cos(phi);
-        sp[l] = std::sin(phi);
-    }
-}
-
-}  // namespace
-
 namespace lanes_scalar {
 #include "runtime/render/stages/rays.inc"
 #include "runtime/render/stages/hit.inc"

@@ -1,0 +1,252 @@
+// The renderer's stages (runtime/render/pipeline.h) against hand geometry computed here in double:
+// the camera rays, the sphere's and the square's hits (P, N, u, v, dPdu, dPdv), and the film's
+// box and gaussian weights; on every SIMD target the machine has.
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "runtime/render/pipeline.h"
+#include "runtime/simd.h"
+#include "tests/runtime/simd_test_util.h"
+
+using namespace mortar;
+using namespace mortar::render;
+
+namespace {
+
+struct D3 {
+    double x, y, z;
+};
+D3 operator+(D3 a, D3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+D3 operator-(D3 a, D3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+D3 operator*(D3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+D3 cross(D3 a, D3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+D3 unit(D3 a) { return a * (1.0 / std::sqrt(dot(a, a))); }
+
+// The camera of RenderOptions in double: RenderMan's left-handed camera space (x right, y up, z
+// toward the look-at point), and the ray through a film position (in pixels).
+struct HandCamera {
+    D3 pos, right, up, forward;
+    double tan_half, ax, ay;
+    int width, height;
+    explicit HandCamera(const RenderOptions& o) : width(o.width), height(o.height) {
+        pos = {o.camera.position[0], o.camera.position[1], o.camera.position[2]};
+        forward = unit(D3{o.camera.look_at[0], o.camera.look_at[1], o.camera.look_at[2]} - pos);
+        right = unit(cross({0, 1, 0}, forward));
+        up = cross(forward, right);
+        tan_half = std::tan(o.camera.fov * M_PI / 360.0);
+        const double aspect = static_cast<double>(o.width) / o.height;
+        ax = aspect >= 1 ? aspect : 1;
+        ay = aspect >= 1 ? 1 : aspect;
+    }
+    D3 ray(double fx, double fy) const {
+        const double cx = (2 * fx / width - 1) * tan_half * ax, cy = (1 - 2 * fy / height) * tan_half / ay;
+        return unit(forward + right * cx + up * cy);
+    }
+    D3 to_camera(D3 world_vector) const { return {dot(world_vector, right), dot(world_vector, up), dot(world_vector, forward)}; }
+};
+
+// The stage functions on one grid of tw x th pixels at (x0, y0), sample 0.
+struct Grid {
+    std::unique_ptr<stage::Rays> rays = std::make_unique<stage::Rays>();
+    std::unique_ptr<stage::Hits> hits = std::make_unique<stage::Hits>();
+    Grid(const RenderOptions& o, int x0, int y0, int tw, int th) {
+        const stage::View view = stage::make_view(o);
+        const stage::RayFrame frame(o, view);
+        stage::camera_rays(frame, x0, y0, tw, th, 0, *rays);
+        stage::hit(view, o.object, *rays, *hits);
+    }
+};
+
+void expect_near3(const float (*got)[kGridSize], int l, D3 want, double tol, const char* what) {
+    EXPECT_NEAR(got[0][l], want.x, tol) << what << " x, lane " << l;
+    EXPECT_NEAR(got[1][l], want.y, tol) << what << " y, lane " << l;
+    EXPECT_NEAR(got[2][l], want.z, tol) << what << " z, lane " << l;
+}
+
+}  // namespace
+
+TEST(PipelineStages, CameraRaysAreTheClosedFormOnEveryTarget) {
+    test::TargetScope restore;
+    RenderOptions o;
+    o.width = 64;
+    o.height = 48;
+    for (const std::string& target : simd::available_targets()) {
+        std::string error;
+        ASSERT_TRUE(simd::use_target(target, error)) << error;
+        SCOPED_TRACE(target);
+        const HandCamera cam(o);
+        Grid g(o, 16, 32, 16, 16);
+        ASSERT_EQ(g.rays->lanes, 256);
+        for (int l : {0, 7, 100, 255}) {
+            const double fx = 16 + l % 16 + 0.5, fy = 32 + l / 16 + 0.5;  // one sample: the centre
+            EXPECT_FLOAT_EQ(g.rays->film_x[l], fx);
+            EXPECT_FLOAT_EQ(g.rays->film_y[l], fy);
+            expect_near3(g.rays->d, l, cam.ray(fx, fy), 1e-6, "direction");
+        }
+    }
+}
+
+TEST(PipelineStages, SphereHitsAreTheClosedFormOnEveryTarget) {
+    test::TargetScope restore;
+    RenderOptions o;
+    o.width = o.height = 32;
+    o.object = Object::Sphere;
+    for (const std::string& target : simd::available_targets()) {
+        std::string error;
+        ASSERT_TRUE(simd::use_target(target, error)) << error;
+        SCOPED_TRACE(target);
+        const HandCamera cam(o);
+        Grid g(o, 8, 8, 16, 16);  // the middle of the frame: the sphere covers it
+        int checked = 0;
+        for (int l = 0; l < 256; ++l) {
+            const double fx = 8 + l % 16 + 0.5, fy = 8 + l / 16 + 0.5;
+            const D3 d = cam.ray(fx, fy);
+            // |pos + t d| = 1, the nearer root.
+            const double b = dot(cam.pos, d), c = dot(cam.pos, cam.pos) - 1, disc = b * b - c;
+            ASSERT_EQ(g.hits->mask[l] != 0, disc > 1e-4) << "lane " << l;
+            if (disc <= 1e-4) continue;
+            const D3 pw = cam.pos + d * (-b - std::sqrt(disc));
+            // Object space: world (x, y, z) is (x, -z, y); u the longitude over 2pi, v the latitude.
+            const D3 po{pw.x, -pw.z, pw.y};
+            const double theta = std::asin(po.z), phi = std::atan2(po.y, po.x) + (po.y < 0 ? 2 * M_PI : 0);
+            EXPECT_NEAR(g.hits->u[l], phi / (2 * M_PI), 1e-6) << "lane " << l;
+            EXPECT_NEAR(g.hits->v[l], (theta + M_PI / 2) / M_PI, 1e-6) << "lane " << l;
+            expect_near3(g.hits->P, l, cam.to_camera(pw - cam.pos), 5e-6, "P");  // a few float ulps of |P| ~ 4
+            expect_near3(g.hits->N, l, cam.to_camera(pw), 2e-6, "N");
+            expect_near3(g.hits->Ng, l, cam.to_camera(pw), 2e-6, "Ng");
+            // dP/du = 2pi (-cos theta sin phi, cos theta cos phi, 0), dP/dv = pi (-sin theta cos phi,
+            // -sin theta sin phi, cos theta), in object space; back to the world: (x, y, z) -> (x, z, -y).
+            const D3 du_o{-std::cos(theta) * std::sin(phi) * 2 * M_PI, std::cos(theta) * std::cos(phi) * 2 * M_PI, 0};
+            const D3 dv_o{-std::sin(theta) * std::cos(phi) * M_PI, -std::sin(theta) * std::sin(phi) * M_PI, std::cos(theta) * M_PI};
+            expect_near3(g.hits->dPdu, l, cam.to_camera({du_o.x, du_o.z, -du_o.y}), 2e-5, "dPdu");
+            expect_near3(g.hits->dPdv, l, cam.to_camera({dv_o.x, dv_o.z, -dv_o.y}), 2e-5, "dPdv");
+            ++checked;
+        }
+        EXPECT_GT(checked, 150);
+    }
+}
+
+TEST(PipelineStages, SquareHitsAreTheClosedFormOnEveryTarget) {
+    test::TargetScope restore;
+    RenderOptions o;
+    o.width = o.height = 32;
+    o.object = Object::Plane;
+    o.camera.position[0] = 0.5f;  // off-axis, so the square is seen at an angle
+    for (const std::string& target : simd::available_targets()) {
+        std::string error;
+        ASSERT_TRUE(simd::use_target(target, error)) << error;
+        SCOPED_TRACE(target);
+        const HandCamera cam(o);
+        for (auto [x0, y0] : {std::pair{0, 0}, std::pair{16, 16}}) {
+            Grid g(o, x0, y0, 16, 16);
+            for (int l = 0; l < 256; ++l) {
+                const double fx = x0 + l % 16 + 0.5, fy = y0 + l / 16 + 0.5;
+                const D3 d = cam.ray(fx, fy);
+                const D3 pw = cam.pos + d * (-cam.pos.z / d.z);  // the plane z = 0
+                const bool in = std::fabs(pw.x) < 1 - 1e-4 && std::fabs(pw.y) < 1 - 1e-4;
+                if (!in && (std::fabs(pw.x) < 1 + 1e-4 && std::fabs(pw.y) < 1 + 1e-4)) continue;  // on the edge
+                ASSERT_EQ(g.hits->mask[l] != 0, in) << "lane " << l;
+                if (!in) {
+                    EXPECT_EQ(g.hits->P[2][l], 0.0f) << "a miss has zeros";
+                    continue;
+                }
+                EXPECT_NEAR(g.hits->u[l], (pw.x + 1) / 2, 1e-6);
+                EXPECT_NEAR(g.hits->v[l], (1 - pw.y) / 2, 1e-6);
+                expect_near3(g.hits->P, l, cam.to_camera(pw - cam.pos), 5e-6, "P");  // a few float ulps of |P| ~ 4
+                expect_near3(g.hits->N, l, cam.to_camera({0, 0, -1}), 1e-6, "N");
+                expect_near3(g.hits->dPdu, l, cam.to_camera({2, 0, 0}), 1e-6, "dPdu");
+                expect_near3(g.hits->dPdv, l, cam.to_camera({0, -2, 0}), 1e-6, "dPdv");
+            }
+        }
+    }
+}
+
+TEST(PipelineStages, GaussianWeightsAreTheFormula) {
+    // exp(-2 d^2) - exp(-2 * 1.5^2) within 1.5 pixels, none beyond; the table (no jitter) and the
+    // per-lane weights (jitter) agree with it.
+    RenderOptions o;
+    o.width = o.height = 40;
+    for (bool jitter : {false, true}) {
+        o.spp = 4;
+        o.jitter = jitter;
+        const stage::View view = stage::make_view(o);
+        const stage::RayFrame frame(o, view);
+        const stage::GaussianWeights weights(frame, o.spp);
+        EXPECT_EQ(weights.tabled(), !jitter);
+        auto rays = std::make_unique<stage::Rays>();
+        for (int sample = 0; sample < o.spp; ++sample) {
+            stage::camera_rays(frame, 8, 8, 16, 16, sample, *rays);
+            for (int l : {0, 17, 255}) {
+                const int px = 8 + l % 16, py = 8 + l / 16;
+                float scratch[25];
+                const float* w = weights.at(*rays, sample, px, py, l, scratch);
+                for (int oy = -2; oy <= 2; ++oy)
+                    for (int ox = -2; ox <= 2; ++ox) {
+                        const double dx = rays->film_x[l] - (px + ox + 0.5), dy = rays->film_y[l] - (py + oy + 0.5);
+                        const double d2 = dx * dx + dy * dy;
+                        const float got = w[(oy + 2) * 5 + ox + 2];
+                        if (d2 >= 2.25 + 1e-6) {
+                            EXPECT_EQ(got, -1.0f) << "beyond the radius";
+                        } else if (d2 < 2.25 - 1e-6) {
+                            EXPECT_NEAR(got, std::exp(-2 * d2) - std::exp(-4.5), 1e-6);
+                        }
+                    }
+            }
+        }
+    }
+}
+
+TEST(PipelineStages, FilmAveragesTheBoxAndNormalisesTheGaussian) {
+    // Four samples of one tile by the box: the pixel is their mean. By the gaussian, one sample at
+    // a pixel's centre: that pixel is the sample's colour (its own weight over itself).
+    stage::Film film;
+    film.begin(0, 0, 16, 16);
+    auto s = std::make_unique<stage::Samples>();
+    for (int k = 0; k < 4; ++k) {
+        for (int l = 0; l < 256; ++l) {
+            s->rgb[0][l] = static_cast<float>(k);
+            s->rgb[1][l] = 1.0f;
+            s->rgb[2][l] = static_cast<float>(l);
+            s->alpha[l] = k < 2 ? 1.0f : 0.0f;
+        }
+        stage::accumulate_box(256, *s, nullptr, film);
+    }
+    Image out;
+    out.width = out.height = 16;
+    out.rgb.assign(16 * 16 * 3, -1.0f);
+    out.alpha.assign(16 * 16, -1.0f);
+    stage::write_tile(film, Filter::Box, 4, stage::Vec3(0.0f), out);
+    EXPECT_FLOAT_EQ(out.rgb[3 * 37], 1.5f);  // (0 + 1 + 2 + 3) / 4
+    EXPECT_FLOAT_EQ(out.rgb[3 * 37 + 1], 1.0f);
+    EXPECT_FLOAT_EQ(out.rgb[3 * 37 + 2], 37.0f);
+    EXPECT_FLOAT_EQ(out.alpha[37], 0.5f);
+
+    RenderOptions o;
+    o.width = o.height = 16;
+    o.spp = 1;
+    o.filter = Filter::Gaussian;
+    const stage::View view = stage::make_view(o);
+    const stage::RayFrame frame(o, view);
+    const stage::GaussianWeights weights(frame, 1);
+    auto rays = std::make_unique<stage::Rays>();
+    stage::camera_rays(frame, 0, 0, 16, 16, 0, *rays);
+    film.begin(2, 2, 12, 12);
+    for (int l = 0; l < 256; ++l) s->rgb[0][l] = s->rgb[1][l] = s->rgb[2][l] = s->alpha[l] = 0.0f;
+    s->rgb[0][8 * 16 + 8] = 2.0f;  // pixel (8, 8) alone is red
+    stage::accumulate_gaussian(weights, *rays, 0, 0, 0, 16, 256, *s, nullptr, film);
+    out.rgb.assign(16 * 16 * 3, -1.0f);
+    out.alpha.assign(16 * 16, -1.0f);
+    stage::write_tile(film, Filter::Gaussian, 1, stage::Vec3(0.0f), out);
+    // Around (8, 8) every neighbour within the radius weighs exp(-2 d^2) - exp(-4.5).
+    const double tail = std::exp(-4.5), w0 = 1 - tail, w1 = std::exp(-2.0) - tail, w2 = std::exp(-4.0) - tail;
+    const double sum = w0 + 4 * w1 + 4 * w2;  // the pixel's own, its 4 edge and 4 corner neighbours
+    EXPECT_NEAR(out.rgb[3 * (8 * 16 + 8)], 2.0 * w0 / sum, 1e-6);
+    const double sum_right = w0 + 4 * w1 + 4 * w2;  // (9, 8) sees the same pattern of samples
+    EXPECT_NEAR(out.rgb[3 * (8 * 16 + 9)], 2.0 * w1 / sum_right, 1e-6);
+    EXPECT_NEAR(out.rgb[3 * (8 * 16 + 10)], 0.0, 1e-6) << "two pixels away is beyond the radius";
+    EXPECT_EQ(out.rgb[0], -1.0f) << "the apron is not written";
+}
