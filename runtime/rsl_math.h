@@ -21,8 +21,10 @@
 //   below unless the build also defines MORTAR_FP_CONTRACT_OFF to say it passed the flag;
 // - float evaluation in float (FLT_EVAL_METHOD == 0, checked below), in the default rounding mode
 //   (round to nearest; floor and its kin depend on it).
-// libm calls (sin, exp, pow, ...) go through detail::opaque so that a compiler cannot fold them at
-// build time with its own (correctly rounded) arithmetic while the VM calls libm at run time.
+// The transcendental functions (sin, cos, tan, asin, acos, atan, exp, log, pow) are the library's
+// own, worked in double and rounded once, so they vectorise and give the same bits on every SIMD
+// target. A remaining libm call (erfc) goes through detail::opaque so that a compiler cannot fold it
+// at build time with its own (correctly rounded) arithmetic while the VM calls libm at run time.
 //
 // Matrix layout: a Mat4 holds an RSL matrix so that M[i][j] is the RSL element (row i, column j),
 // where points are row vectors multiplied on the left (p' = p * M) and a translation sits in row 3.
@@ -200,18 +202,123 @@ inline float inversesqrt(float x) noexcept {
     return x > 0.0f ? r : 0.0f;
 }
 
-/// Rules: x < 0 with a non-integer y gives 0; an infinite result (pow(0, -1), overflow) saturates to
-/// +-FLT_MAX. Otherwise std::pow (pow(x, 0) == 1, pow(-2, 3) == -8).
-inline float pow(float x, float y) noexcept {
-    if (x < 0.0f && floor(y) != y) return 0.0f;
-    return detail::saturate(std::pow(detail::opaque(x), detail::opaque(y)));
+namespace detail {
+
+/// 2^k for a whole number k in [-1022, 1023] held in a double, built from its exponent field.
+inline double two_to(double k) noexcept {
+    const double shifted = k + 0x1.8p52;  // k in the low bits
+    uint64_t bits;
+    std::memcpy(&bits, &shifted, sizeof bits);
+    const uint64_t e = ((bits + 1023u) & 0x7ffu) << 52;
+    double r;
+    std::memcpy(&r, &e, sizeof r);
+    return r;
 }
 
-/// Overflow saturates to FLT_MAX.
-inline float exp(float x) noexcept { return detail::saturate(std::exp(detail::opaque(x))); }
+/// 2^t in double for t in [-1000, 1000] (NaN passes through): t = k + f with k = round(t) and
+/// |f| <= 1/2 (exact), and e^(f ln 2) by its Taylor series through the 13th power (|f ln 2| <=
+/// 0.347, the rest below 1e-16 relative).
+inline double exp2_double(double t) noexcept {
+    constexpr double kRound = 0x1.8p52;
+    const double k = (t + kRound) - kRound;
+    const double r = (t - k) * 0.693147180559945309417232121458176568;  // ln 2
+    constexpr double c2 = 1.0 / 2, c3 = 1.0 / 6, c4 = 1.0 / 24, c5 = 1.0 / 120, c6 = 1.0 / 720, c7 = 1.0 / 5040,
+                     c8 = 1.0 / 40320, c9 = 1.0 / 362880, c10 = 1.0 / 3628800, c11 = 1.0 / 39916800,
+                     c12 = 1.0 / 479001600, c13 = 1.0 / 6227020800;
+    const double p =
+        1.0 + r * (1.0 + r * (c2 + r * (c3 + r * (c4 + r * (c5 + r * (c6 + r * (c7 + r * (c8 + r * (c9 + r * (c10 + r * (c11 + r * (c12 + r * c13))))))))))));
+    return p * two_to(k);
+}
 
-/// Natural logarithm. Rule: x <= 0 gives -FLT_MAX.
-inline float log(float x) noexcept { return x > 0.0f ? std::log(detail::opaque(x)) : -FLT_MAX; }
+/// A positive finite float x as 2^k * m with m in [sqrt(1/2), sqrt(2)), read from its bits
+/// (denormals scaled by 2^24 first), and atanh(s) = ln(m)/2 for s = (m - 1)/(m + 1), |s| <= 0.172,
+/// by its series through s^21 (the rest below 1e-17 relative). In double.
+struct LogParts {
+    double k, half_log_m;
+};
+inline LogParts log_parts(float x) noexcept {
+    const bool tiny = x < FLT_MIN;
+    const float xs = tiny ? x * 0x1p24f : x;
+    uint32_t bits;
+    std::memcpy(&bits, &xs, sizeof bits);
+    // Subtracting the bits of sqrt(1/2) puts the mantissas at or above it in exponent e.
+    const int32_t e = static_cast<int32_t>(bits - 0x3f3504f3u) >> 23;
+    const uint32_t mbits = bits - (static_cast<uint32_t>(e) << 23);
+    float mf;
+    std::memcpy(&mf, &mbits, sizeof mf);
+    const double m = mf;
+    const double s = (m - 1.0) / (m + 1.0);  // m - 1 and m + 1 are exact
+    const double z = s * s;
+    constexpr double c3 = 1.0 / 3, c5 = 1.0 / 5, c7 = 1.0 / 7, c9 = 1.0 / 9, c11 = 1.0 / 11, c13 = 1.0 / 13,
+                     c15 = 1.0 / 15, c17 = 1.0 / 17, c19 = 1.0 / 19, c21 = 1.0 / 21;
+    const double atanh =
+        s + s * z * (c3 + z * (c5 + z * (c7 + z * (c9 + z * (c11 + z * (c13 + z * (c15 + z * (c17 + z * (c19 + z * c21)))))))));
+    return {static_cast<double>(e) - (tiny ? 24.0 : 0.0), atanh};
+}
+
+/// log2(x) in double for a positive finite float x.
+inline double log2_of_float(float x) noexcept {
+    const LogParts p = log_parts(x);
+    return p.k + p.half_log_m * 2.88539008177792681471984936200378427;  // 2 / ln 2
+}
+
+/// ln(x) in double for a positive finite float x.
+inline double log_of_float(float x) noexcept {
+    const LogParts p = log_parts(x);
+    return p.k * 0.693147180559945309417232121458176568 + 2.0 * p.half_log_m;  // ln 2
+}
+
+/// Whether y is an odd whole number (every float of magnitude 2^24 or more is even).
+inline bool odd_integer(float y) noexcept {
+    const float h = y * 0.5f;
+    return (std::fabs(y) < 0x1p24f) & (floor(y) == y) & (floor(h) != h);  // & not &&: no branches
+}
+
+}  // namespace detail
+
+/// Our own (in double: 2^(y log2|x|), one rounding to float), so the lane loops vectorise it and every
+/// target gives the same bits. Rules: x < 0 with a non-integer y gives 0; an infinite result
+/// (pow(0, -1), overflow) saturates to +-FLT_MAX, a NaN one is 0. Otherwise C99's pow: pow(x, +-0)
+/// == 1 and pow(1, y) == 1 for every x and y, pow(-1, +-Inf) == 1, a negative x with an integer y
+/// gives the sign of (-1)^y (pow(-2, 3) == -8), pow(+-0, y) is +-0 or +-Inf by the sign and parity
+/// of y, and |x| != 1 to the power +-Inf is 0 or Inf.
+inline float pow(float x, float y) noexcept {
+    const float ax = std::fabs(x);
+    const bool positive_finite = (ax > 0.0f) & (ax <= FLT_MAX);
+    const double l = detail::log2_of_float(positive_finite ? ax : 1.0f);
+    // log2|x| for zero and Inf, so that y*l gives the limits (0 * Inf is settled below).
+    // (Flat selects, not nested ones: GCC 12 leaves a nested select on a loop-invariant x unvectorised.)
+    double lx = ax == ax ? l : static_cast<double>(ax);
+    lx = ax > FLT_MAX ? HUGE_VAL : lx;
+    lx = ax == 0.0f ? -HUGE_VAL : lx;
+    const double t = static_cast<double>(y) * lx;
+    const double tc = t < -1000.0 ? -1000.0 : (t > 1000.0 ? 1000.0 : t);  // keeps NaN
+    const double magnitude = detail::exp2_double(tc);
+    const bool odd = detail::odd_integer(y);
+    const float v = static_cast<float>((x < 0.0f) & odd ? -magnitude : magnitude);
+    // Zero: the sign of x survives an odd y.
+    const float zero_sign = odd ? x : 0.0f;
+    const float at_zero = y < 0.0f ? std::copysign(FLT_MAX, zero_sign) : std::copysign(0.0f, zero_sign);
+    float r = detail::saturate(v);
+    r = ax == 0.0f ? at_zero : r;
+    r = (ax == 1.0f) & (std::fabs(y) > FLT_MAX) ? 1.0f : r;  // pow(+-1, +-Inf)
+    r = (x == 1.0f) | (y == 0.0f) ? 1.0f : r;
+    return (x < 0.0f) & (floor(y) != y) ? 0.0f : r;
+}
+
+/// Our own, as pow: e^x = 2^(x log2 e) in double, one rounding to float. Overflow saturates to
+/// FLT_MAX; NaN gives 0.
+inline float exp(float x) noexcept {
+    const float xc = x < -200.0f ? -200.0f : (x > 200.0f ? 200.0f : x);  // keeps NaN
+    return detail::saturate(static_cast<float>(detail::exp2_double(static_cast<double>(xc) * 1.44269504088896340735992468100189214)));
+}
+
+/// Natural logarithm; our own, as pow. Rules: x <= 0 (and NaN) gives -FLT_MAX; log(+Inf) == +Inf.
+inline float log(float x) noexcept {
+    const bool ordinary = x > 0.0f && x <= FLT_MAX;
+    const float r = static_cast<float>(detail::log_of_float(ordinary ? x : 1.0f));
+    return ordinary ? r : (x > 0.0f ? x : -FLT_MAX);
+}
 
 /// log(x)/log(base). Rules: base <= 0 or base == 1 gives 0; x <= 0 gives the saturated limit at
 /// x -> 0+, i.e. -FLT_MAX for base > 1 and +FLT_MAX for base < 1; an overflowing quotient (base
@@ -289,8 +396,17 @@ inline float sin(float x) noexcept {
     return x == 0.0f ? x : r;
 }
 inline float cos(float x) noexcept { return detail::sin_or_cos(x, true); }
-/// Saturates (float arguments never land exactly on a pole, but the guard is kept).
-inline float tan(float x) noexcept { return detail::saturate(std::tan(detail::opaque(x))); }
+/// Our own, as sin: the quarter-turn's sin over its cos (or -cos over sin in the odd quadrants), in
+/// double, one rounding to float. tan(-0) == -0; NaN and the infinities give 0 (saturated, as libm's
+/// NaN was); a result beyond FLT_MAX (float arguments never land on a pole) saturates.
+inline float tan(float x) noexcept {
+    const detail::QuarterTurns q = detail::quarter_turns(x);
+    const double s = detail::sin_quarter(q.r), c = detail::cos_quarter(q.r);
+    const bool odd = (q.quadrant & 1u) != 0;
+    const double t = odd ? -c / s : s / c;
+    const float r = detail::saturate(static_cast<float>(t));
+    return x == 0.0f ? x : r;
+}
 namespace detail {
 
 /// atan(t) for t in [0, 1] (NaN passes through), in double: t = c + d with c = k/4 the nearest
@@ -606,8 +722,8 @@ inline Vec3 transform_point(const Mat4& M, const Vec3& p) noexcept {
     const float y = detail::saturate(p.x * M[0][1] + p.y * M[1][1] + p.z * M[2][1] + M[3][1]);
     const float z = detail::saturate(p.x * M[0][2] + p.y * M[1][2] + p.z * M[2][2] + M[3][2]);
     const float w = detail::saturate(p.x * M[0][3] + p.y * M[1][3] + p.z * M[2][3] + M[3][3]);
-    if (w == 0.0f) return {x, y, z};
-    return detail::saturate(Vec3(x / w, y / w, z / w));
+    const Vec3 divided = detail::saturate(Vec3(x / w, y / w, z / w));  // selected, not branched to
+    return w == 0.0f ? Vec3(x, y, z) : divided;
 }
 
 /// (v, 0) * M: the upper 3x3 only, no translation and no divide. Saturates.

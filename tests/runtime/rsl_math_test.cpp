@@ -308,6 +308,101 @@ TEST(RslMath, LogWithABaseFollowsItsRules) {
     EXPECT_EQ(rsl::log(-3.0f, 0.5f), FLT_MAX);   // and for base < 1
 }
 
+// tan, exp, log and pow are the library's own too (in double, one rounding to float): within one
+// ulp of long double over their ranges.
+TEST(RslMath, TanExpLogPowAreWithinOneUlpOfLongDouble) {
+    std::mt19937 rng(13);
+    auto ulps = [](float got, long double want) {
+        const float w = std::fabs(static_cast<float>(want));
+        const float spacing =
+            w == 0.0f ? kDenormMin : (w < FLT_MAX ? std::nextafter(w, INFINITY) - w : w - std::nextafter(w, 0.0f));
+        return static_cast<double>(std::fabs(static_cast<long double>(got) - want) / spacing);
+    };
+    auto positive_float = [&rng] {  // uniform over the bit patterns of the positive finite floats
+        for (;;) {
+            const std::uint32_t u = static_cast<std::uint32_t>(rng()) & 0x7fffffffu;
+            float f;
+            std::memcpy(&f, &u, sizeof f);
+            if (std::isfinite(f) && f > 0.0f) return f;
+        }
+    };
+    std::uniform_real_distribution<double> angle(-1e5, 1e5), exponent(-103.0, 88.7), base(0.0, 10.0), power(-30.0, 30.0);
+    double tan_worst = 0, exp_worst = 0, log_worst = 0, pow_worst = 0;
+    for (int i = 0; i < 300000; ++i) {
+        const float t = static_cast<float>(angle(rng)), e = static_cast<float>(exponent(rng)), l = positive_float();
+        tan_worst = std::max(tan_worst, ulps(rsl::tan(t), tanl(t)));
+        exp_worst = std::max(exp_worst, ulps(rsl::exp(e), expl(e)));
+        log_worst = std::max(log_worst, ulps(rsl::log(l), logl(l)));
+        const float x = static_cast<float>(base(rng)), y = static_cast<float>(power(rng));
+        const long double want = powl(x, y);
+        if (want < FLT_MAX) pow_worst = std::max(pow_worst, ulps(rsl::pow(x, y), want));
+        // Negative bases with whole exponents.
+        const float nx = -static_cast<float>(base(rng)), ny = std::round(static_cast<float>(power(rng)));
+        const long double nwant = powl(nx, ny);
+        if (std::fabs(nwant) < FLT_MAX) pow_worst = std::max(pow_worst, ulps(rsl::pow(nx, ny), nwant));
+    }
+    // Next to 1, where log and pow lose most if reduced carelessly.
+    for (float x = 1.0f, k = 0; k < 5000; ++k, x = std::nextafter(x, 2.0f)) {
+        log_worst = std::max({log_worst, ulps(rsl::log(x), logl(x)), ulps(rsl::log(2.0f - x), logl(2.0f - x))});
+        pow_worst = std::max(pow_worst, ulps(rsl::pow(x, 1e6f), powl(x, 1e6f)));
+    }
+    EXPECT_LE(tan_worst, 1.0);
+    EXPECT_LE(exp_worst, 1.0);
+    EXPECT_LE(log_worst, 1.0);
+    EXPECT_LE(pow_worst, 1.0);
+    EXPECT_EQ(rsl::exp(0.0f), 1.0f);
+    EXPECT_EQ(rsl::pow(2.0f, 10.0f), 1024.0f);
+    EXPECT_EQ(rsl::pow(2.0f, -149.0f), kDenormMin);
+    EXPECT_EQ(rsl::log(1.0f), 0.0f);
+    EXPECT_EQ(rsl::log(kDenormMin), static_cast<float>(-149.0L * 0.693147180559945309417232121458176568L));
+}
+
+// pow's special cases as C99 (Annex F) gives them, under RSL's rules: an infinite result saturates
+// to +-FLT_MAX, a NaN one is 0, and a negative base with a non-integer exponent gives 0.
+TEST(RslMath, PowSpecialCasesFollowC99UnderTheRules) {
+    const float inf = std::numeric_limits<float>::infinity();
+    for (float x : {0.0f, -0.0f, 2.0f, -3.0f, inf, -inf, kNaN}) {
+        EXPECT_EQ(rsl::pow(x, 0.0f), 1.0f) << x;
+        EXPECT_EQ(rsl::pow(x, -0.0f), 1.0f) << x;
+    }
+    for (float y : {0.5f, -2.0f, inf, -inf, kNaN}) EXPECT_EQ(rsl::pow(1.0f, y), 1.0f) << y;
+    EXPECT_EQ(rsl::pow(-1.0f, inf), 1.0f);
+    EXPECT_EQ(rsl::pow(-1.0f, -inf), 1.0f);
+    EXPECT_EQ(rsl::pow(-1.0f, 3.0f), -1.0f);
+    EXPECT_EQ(rsl::pow(-1.0f, 4.0f), 1.0f);
+    EXPECT_TRUE(same_bits(rsl::pow(-0.0f, 3.0f), -0.0f));  // odd exponent keeps the sign
+    EXPECT_TRUE(same_bits(rsl::pow(-0.0f, 2.0f), 0.0f));
+    EXPECT_TRUE(same_bits(rsl::pow(-0.0f, 0.5f), 0.0f));
+    EXPECT_EQ(rsl::pow(-0.0f, -3.0f), -FLT_MAX);  // -Inf, saturated
+    EXPECT_EQ(rsl::pow(-0.0f, -2.0f), FLT_MAX);
+    EXPECT_EQ(rsl::pow(0.0f, -inf), FLT_MAX);
+    EXPECT_TRUE(same_bits(rsl::pow(0.0f, inf), 0.0f));
+    EXPECT_TRUE(same_bits(rsl::pow(0.5f, inf), 0.0f));
+    EXPECT_EQ(rsl::pow(0.5f, -inf), FLT_MAX);
+    EXPECT_EQ(rsl::pow(-2.0f, inf), FLT_MAX);
+    EXPECT_TRUE(same_bits(rsl::pow(-2.0f, -inf), 0.0f));
+    EXPECT_TRUE(same_bits(rsl::pow(-inf, -3.0f), -0.0f));
+    EXPECT_TRUE(same_bits(rsl::pow(-inf, -2.0f), 0.0f));
+    EXPECT_EQ(rsl::pow(-inf, 3.0f), -FLT_MAX);
+    EXPECT_EQ(rsl::pow(-inf, 2.0f), FLT_MAX);
+    EXPECT_TRUE(same_bits(rsl::pow(inf, -1.0f), 0.0f));
+    EXPECT_EQ(rsl::pow(inf, 0.5f), FLT_MAX);
+    EXPECT_EQ(rsl::pow(-2.0f, 0.5f), 0.0f);       // the rule, not NaN
+    EXPECT_EQ(rsl::pow(kNaN, 2.0f), 0.0f);        // NaN results are 0
+    EXPECT_EQ(rsl::pow(2.0f, kNaN), 0.0f);
+    EXPECT_EQ(rsl::pow(-8.0f, 16777217.0f), FLT_MAX);  // 2^24 + 1 rounds to 2^24, which is even
+    EXPECT_EQ(rsl::pow(-1.0f, 16777216.0f), 1.0f);
+    EXPECT_EQ(rsl::pow(-2.0f, -149.0f), -kDenormMin);
+    EXPECT_TRUE(std::signbit(rsl::tan(-0.0f)));
+    EXPECT_EQ(rsl::tan(kNaN), 0.0f);
+    EXPECT_EQ(rsl::tan(inf), 0.0f);
+    EXPECT_EQ(rsl::exp(kNaN), 0.0f);
+    EXPECT_EQ(rsl::exp(-inf), 0.0f);
+    EXPECT_EQ(rsl::exp(inf), FLT_MAX);
+    EXPECT_EQ(rsl::log(inf), inf);
+    EXPECT_EQ(rsl::log(kNaN), -FLT_MAX);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Trigonometry
 
