@@ -205,7 +205,7 @@ Vec3 apply(XformKind k, const Mat4& m, const Vec3& v) {
     switch (k) {
     case XformKind::Point: return rsl::transform_point(m, v);
     case XformKind::Vector: return rsl::transform_vector(m, v);
-    case XformKind::Normal: return rsl::transform_normal(m, v);
+    case XformKind::Normal: return rsl::transform_normal_by_inverse(m, v);  // m is the inverse here
     }
     return v;
 }
@@ -244,17 +244,26 @@ void k_transform(Exec& x, const PInstr& in) {
         m = rsl::mul(from, Lane<Mat4>::load<false>(in.p[2], 0));
         value = 3;
     }
+    // A normal goes by the inverse transpose: the inverse is taken once per grid, not per lane.
+    if (K == XformKind::Normal) m = rsl::inverse(m);
     float* d = in.p[0];
     const float* s = in.p[value];
     if (!in.varying[0]) {
         store_uniform(d, apply(K, m, Lane<Vec3>::load<false>(s, 0)));
         return;
     }
-    bool sv = in.varying[value];
-    for_active(x, [&](int i) {
-        Vec3 v = sv ? Lane<Vec3>::load<true>(s, i) : Lane<Vec3>::load<false>(s, 0);
-        Lane<Vec3>::store(d, i, apply(K, m, v));
-    });
+    if (!in.varying[value]) {
+        const Vec3 r = apply(K, m, Lane<Vec3>::load<false>(s, 0));
+        for_active(x, [&](int i) { Lane<Vec3>::store(d, i, r); });
+        return;
+    }
+    const int n = x.n;
+    if (x.full) {
+        for (int i = 0; i < n; ++i) Lane<Vec3>::store(d, i, apply(K, m, Lane<Vec3>::load<true>(s, i)));
+    } else {
+        const uint8_t* mask = x.mask;
+        for (int i = 0; i < n; ++i) Lane<Vec3>::store_masked(d, i, apply(K, m, Lane<Vec3>::load<true>(s, i)), mask[i]);
+    }
 }
 
 template <int Form> void k_ctransform(Exec& x, const PInstr& in) {
@@ -669,20 +678,115 @@ template <bool Max> void k_minmax_n(Exec& x, const PInstr& in) {
     for_active(x, [&](int i) { lane(i, i); });
 }
 
-// The lighting builtins: light_integral (runtime/lighting.h) at each running lane.
+/// A value spread over the grid with room on either side: at(i +- 1) and at(i +- w) stay inside
+/// the buffer for every lane i, so the loops load neighbours without a bounds test (the padding is
+/// zero and is never selected).
+struct Padded {
+    alignas(64) float buf[3 * N];
+    int pad = 0;
+    void fill(const float* p, int n, int w) {
+        pad = w;
+        std::fill(buf, buf + pad, 0.0f);
+        std::memcpy(buf + pad, p, static_cast<size_t>(n) * sizeof(float));
+        std::fill(buf + pad + n, buf + 2 * pad + n, 0.0f);
+    }
+    const float* at() const { return buf + pad; }
+};
+
+struct GridDerivs {
+    int n = 0, w = 0;
+    bool ok = false;  // u and v are bound
+    alignas(64) uint8_t right[N], left[N], down[N], up[N];  // the neighbour counts (screen_diff)
+    alignas(64) float udx[N], udy[N], vdx[N], vdy[N], det[N];
+};
+
+// The grid-wide loops (runtime/grid_loops.inc) once per instruction set, as the lane loops are
+// (vm_internal.h); grid_loop(...) calls the build for the target in use.
+namespace grid_scalar {
+#include "runtime/grid_loops.inc"
+}  // namespace grid_scalar
+#ifdef MORTAR_LANES_X86
+MORTAR_TARGET_BEGIN(MORTAR_SET_SSE4)
+namespace grid_sse4 {
+#include "runtime/grid_loops.inc"
+}  // namespace grid_sse4
+MORTAR_TARGET_END
+MORTAR_TARGET_BEGIN(MORTAR_SET_AVX2)
+namespace grid_avx2 {
+#include "runtime/grid_loops.inc"
+}  // namespace grid_avx2
+MORTAR_TARGET_END
+MORTAR_TARGET_BEGIN(MORTAR_SET_AVX512)
+namespace grid_avx512 {
+#include "runtime/grid_loops.inc"
+}  // namespace grid_avx512
+MORTAR_TARGET_END
+#define MORTAR_GRID_LOOP(CALL)                    \
+    switch (simd::target_index()) {               \
+    case 1: grid_sse4::CALL; break;               \
+    case 2: grid_avx2::CALL; break;               \
+    case 3: grid_avx512::CALL; break;             \
+    default: grid_scalar::CALL; break;            \
+    }
+#else
+#define MORTAR_GRID_LOOP(CALL) grid_scalar::CALL
+#endif
+
+// Writes lanes [0, n) of `comps` components from `from` into `to` where they run.
+void store_running(const Exec& x, const float* from, float* to, int comps) {
+    const int n = x.n;
+    for (int c = 0; c < comps; ++c) {
+        const float* f = from + c * N;
+        float* t = to + c * N;
+        if (x.full) {
+            std::memcpy(t, f, static_cast<size_t>(n) * sizeof(float));
+        } else {
+            const uint8_t* m = x.mask;
+            for (int i = 0; i < n; ++i) t[i] = m[i] ? f[i] : t[i];
+        }
+    }
+}
+
+// The lighting builtins: light_integral (runtime/lighting.h) at every lane, light by light over
+// the whole grid (light_lane's selects, no branches, so the loop vectorises), stored where the
+// lanes run. Each lane adds the same terms in the same order as light_integral.
 template <Integral K> void k_light(Exec& x, const PInstr& in) {
     const auto& lights = grid_lights(x);
-    float* d = in.p[0];
-    auto at = [&](int a, int i) {
-        return in.varying[a] ? Lane<Vec3>::load<true>(in.p[a], i) : Lane<Vec3>::load<false>(in.p[a], 0);
+    const int n = x.n;
+    static const float kZeros[3 * N] = {};
+    constexpr bool kView = K == Integral::Specular || K == Integral::Phong;
+    alignas(64) float sum[3 * N] = {};
+    alignas(64) float Nn[3 * N], V[3 * N], e[N];
+    // A unit vector at every lane from operand a (uniform: the same at each).
+    auto unit = [&](int a, float* to) {
+        if (in.varying[a]) {
+            MORTAR_GRID_LOOP(normalize_loop(n, in.p[a], to));
+        } else {
+            const Vec3 v = rsl::normalize(Lane<Vec3>::load<false>(in.p[a], 0));
+            for (int i = 0; i < n; ++i) Lane<Vec3>::store(to, i, v);
+        }
     };
-    auto atf = [&](int a, int i) { return in.varying[a] ? in.p[a][i] : in.p[a][0]; };
-    for_active(x, [&](int i) {
-        Vec3 Nn = K == Integral::Ambient ? Vec3(0.0f) : rsl::normalize(at(1, i));
-        Vec3 V = K == Integral::Specular || K == Integral::Phong ? rsl::normalize(at(2, i)) : Vec3(0.0f);
-        float e = K == Integral::Specular || K == Integral::Phong ? atf(3, i) : 0.0f;
-        Lane<Vec3>::store(d, i, light_integral<K>(lights, i, Nn, V, e));
-    });
+    if constexpr (K != Integral::Ambient) unit(1, Nn);
+    if constexpr (kView) {
+        unit(2, V);
+        if (in.varying[3]) {
+            for (int i = 0; i < n; ++i) e[i] = light_exponent<K>(in.p[3][i]);
+        } else {
+            std::fill(e, e + n, light_exponent<K>(in.p[3][0]));
+        }
+    }
+    for (const LightValues& l : lights) {
+        const float* L = l.L ? l.L : kZeros;
+        const float* Cl = l.Cl ? l.Cl : kZeros;
+        if constexpr (K == Integral::Ambient) {
+            MORTAR_GRID_LOOP(light_loop<K>(n, sum, L, Cl, nullptr, nullptr, nullptr));
+        } else if constexpr (K == Integral::Diffuse) {
+            MORTAR_GRID_LOOP(light_loop<K>(n, sum, L, Cl, Nn, nullptr, nullptr));
+        } else {
+            MORTAR_GRID_LOOP(light_loop<K>(n, sum, L, Cl, Nn, V, e));
+        }
+    }
+    store_running(x, sum, in.p[0], 3);
 }
 
 // --- derivatives ---------------------------------------------------------------------------------
@@ -809,59 +913,145 @@ void copy_active(Exec& x, const float* from, float* to, int comps) {
     });
 }
 
+// --- derivatives over the whole grid ---------------------------------------------------------------
+//
+// The same rules and arithmetic as screen_diff / chain_at / param_derivs above, computed for every
+// lane of the grid at once in straight-line loops (selects, no branches) that the compiler
+// vectorises: which neighbours count is settled once per instruction for every operand, and the
+// differences of u and v once for every component. Lanes that do not run are computed too (never
+// stored); the values are then bit for bit what the per-lane helpers give.
+
+void grid_derivs(Exec& x, GridDerivs& g) {
+    const int n = x.n, w = x.width, h = x.height;
+    g.n = n;
+    g.w = w;
+    const float* u = deriv_global(x, 0);
+    const float* v = deriv_global(x, 1);
+    g.ok = u && v;
+    const bool seam = g.ok && services(x).u_wraps();
+    static const float kNoU[N] = {};
+    Padded pu;
+    pu.fill(u ? u : kNoU, n, w);
+    alignas(64) uint8_t pm_buf[3 * N] = {};
+    uint8_t* pm = pm_buf + w;
+    std::memcpy(pm, x.mask, static_cast<size_t>(n));
+    const float* su = pu.at();
+    for (int row = 0; row < h; ++row)
+        for (int col = 0; col < w; ++col) {
+            const int i = row * w + col;
+            // near(k): k runs and, where u wraps, lies on i's side of the seam.
+            auto near = [&](int k) { return (pm[k] != 0) & (!seam | (std::fabs(su[k] - su[i]) <= 0.5f)); };
+            g.right[i] = (col + 1 < w) & near(i + 1);
+            g.left[i] = (col > 0) & near(i - 1);
+            g.down[i] = (row + 1 < h) & near(i + w);
+            g.up[i] = (row > 0) & near(i - w);
+        }
+    if (!g.ok) return;
+    Padded pv;
+    pv.fill(v, n, w);
+    MORTAR_GRID_LOOP(screen_diff_loop(g, pu.at(), g.udx, g.udy));
+    MORTAR_GRID_LOOP(screen_diff_loop(g, pv.at(), g.vdx, g.vdy));
+    for (int i = 0; i < n; ++i) g.det[i] = g.udx[i] * g.vdy[i] - g.udy[i] * g.vdx[i];
+}
+
+// d/du and d/dv of one component (N lanes) at every lane: param_derivs' formula.
+void grid_param_derivs(const GridDerivs& g, const float* p, bool varying, float* ddu, float* ddv) {
+    const int n = g.n;
+    if (!varying || !g.ok) {
+        std::fill(ddu, ddu + n, 0.0f);
+        std::fill(ddv, ddv + n, 0.0f);
+        return;
+    }
+    Padded pp;
+    pp.fill(p, n, g.w);
+    alignas(64) float fdx[N], fdy[N];
+    MORTAR_GRID_LOOP(screen_diff_loop(g, pp.at(), fdx, fdy));
+    MORTAR_GRID_LOOP(chain_rule_loop(g, fdx, fdy, ddu, ddv));
+}
+
+// The footprint's arrays when the host gives them all, else null.
+const Footprint* grid_footprint(Exec& x) {
+    const Footprint* f = services(x).footprint();
+    return f && f->ux && f->vx && f->uy && f->vy ? f : nullptr;
+}
+
 template <DerivKind K> void k_deriv(Exec& x, const PInstr& in) {
     uint32_t dest = arg_reg(x, in, 0);
-    int comps = bc::components(program(x).regs[dest].kind);
-    float scratch[3 * N];
-    float* d = unaliased(in, K == DerivKind::Deriv ? 2 : 1, scratch);
+    const int comps = bc::components(program(x).regs[dest].kind);
+    const int n = x.n;
+    GridDerivs g;
+    grid_derivs(x, g);
     const float* a = in.p[1];
-    bool av = in.varying[1];
-    const float* du = deriv_global(x, 2);
-    const float* dv = deriv_global(x, 3);
-    for_active(x, [&](int i) {
-        Chain chain = chain_at(x, i);
+    const bool av = in.varying[1];
+    // Unbound du and dv read as zeros (a pointer test inside the loops would keep them scalar).
+    static const float kZeros[N] = {};
+    const float* du = deriv_global(x, 2) ? deriv_global(x, 2) : kZeros;
+    const float* dv = deriv_global(x, 3) ? deriv_global(x, 3) : kZeros;
+    const Footprint* f = grid_footprint(x);
+    alignas(64) float out[3 * N];
+    if (K == DerivKind::FilterWidth || K == DerivKind::FilterCenter) {
+        alignas(64) float fu[N], fv[N];
+        grid_param_derivs(g, a, av, fu, fv);
         if (K == DerivKind::FilterWidth) {
-            float fu, fv;
-            param_derivs(x, chain, i, a, av, fu, fv);
-            d[i] = filter_width(x, i, fu, fv, du, dv);
-            return;
-        }
-        if (K == DerivKind::FilterCenter) {
-            float fu, fv;
-            param_derivs(x, chain, i, a, av, fu, fv);
-            d[i] = filter_center(x, i, av ? a[i] : a[0], fu, fv);
-            return;
-        }
-        if (K == DerivKind::Du || K == DerivKind::Dv || K == DerivKind::Deriv) {
-            float den_u = 1, den_v = 1;
-            if (K == DerivKind::Deriv) param_derivs(x, chain, i, in.p[2], in.varying[2], den_u, den_v);
-            for (int c = 0; c < comps; ++c) {
-                float fu, fv;
-                param_derivs(x, chain, i, av ? a + c * N : a, av, fu, fv);
-                float r = K == DerivKind::Du ? fu : K == DerivKind::Dv ? fv
-                        : rsl::safe_div(fu, den_u) + rsl::safe_div(fv, den_v);
-                d[i + c * N] = r;
-            }
-            return;
-        }
-        Vec3 pu, pv;
-        for (int c = 0; c < 3; ++c) param_derivs(x, chain, i, av ? a + c * N : a, av, pu[c], pv[c]);
-        if (K == DerivKind::CalcNormal) {
-            Lane<Vec3>::store(d, i, rsl::cross(pu, pv));
-        } else {
-            // The area P sweeps over the footprint (the parallelogram of its changes along the
-            // image's axes), or without one over a grid step, |Du(P) du x Dv(P) dv|.
-            float ux, vx, uy, vy, a2;
-            if (footprint_at(x, i, ux, vx, uy, vy)) {
-                a2 = rsl::length(rsl::cross(pu * ux + pv * vx, pu * uy + pv * vy));
+            // filter_width: with a footprint the length of the change along the image's two axes,
+            // else |Du(x) du| + |Dv(x) dv|.
+            if (f) {
+                for (int i = 0; i < n; ++i)
+                    out[i] = rsl::length(Vec3(fu[i] * f->ux[i] + fv[i] * f->vx[i], fu[i] * f->uy[i] + fv[i] * f->vy[i], 0.0f));
             } else {
-                float dui = du ? du[i] : 0.0f, dvi = dv ? dv[i] : 0.0f;
-                a2 = rsl::length(rsl::cross(pu * dui, pv * dvi));
+                for (int i = 0; i < n; ++i)
+                    out[i] = std::fabs(fu[i] * du[i]) + std::fabs(fv[i] * dv[i]);
             }
-            d[i] = K == DerivKind::FilterWidthP ? rsl::sqrt(a2) : a2;
+        } else {
+            // filter_center: moved along the derivatives to the cell's centre.
+            if (av) std::memcpy(out, a, static_cast<size_t>(n) * sizeof(float));
+            else std::fill(out, out + n, a[0]);
+            if (f && f->cx && f->cy)
+                for (int i = 0; i < n; ++i)
+                    out[i] = out[i] + (fu[i] * f->ux[i] + fv[i] * f->vx[i]) * f->cx[i] + (fu[i] * f->uy[i] + fv[i] * f->vy[i]) * f->cy[i];
         }
-    });
-    copy_active(x, d, in.p[0], comps);
+        store_running(x, out, in.p[0], 1);
+        return;
+    }
+    if (K == DerivKind::Du || K == DerivKind::Dv || K == DerivKind::Deriv) {
+        alignas(64) float den_u[N], den_v[N];
+        if (K == DerivKind::Deriv) grid_param_derivs(g, in.p[2], in.varying[2], den_u, den_v);
+        for (int c = 0; c < comps; ++c) {
+            alignas(64) float fu[N], fv[N];
+            grid_param_derivs(g, av ? a + c * N : a, av, fu, fv);
+            float* o = out + c * N;
+            if (K == DerivKind::Du) std::memcpy(o, fu, static_cast<size_t>(n) * sizeof(float));
+            else if (K == DerivKind::Dv) std::memcpy(o, fv, static_cast<size_t>(n) * sizeof(float));
+            else
+                for (int i = 0; i < n; ++i) o[i] = rsl::safe_div(fu[i], den_u[i]) + rsl::safe_div(fv[i], den_v[i]);
+        }
+        store_running(x, out, in.p[0], comps);
+        return;
+    }
+    alignas(64) float pu[3][N], pv[3][N];
+    for (int c = 0; c < 3; ++c) grid_param_derivs(g, av ? a + c * N : a, av, pu[c], pv[c]);
+    if (K == DerivKind::CalcNormal) {
+        for (int i = 0; i < n; ++i)
+            Lane<Vec3>::store(out, i, rsl::cross(Vec3(pu[0][i], pu[1][i], pu[2][i]), Vec3(pv[0][i], pv[1][i], pv[2][i])));
+        store_running(x, out, in.p[0], 3);
+        return;
+    }
+    // The area P sweeps over the footprint (the parallelogram of its changes along the image's
+    // axes), or without one over a grid step, |Du(P) du x Dv(P) dv|.
+    if (f) {
+        for (int i = 0; i < n; ++i) {
+            const Vec3 U(pu[0][i], pu[1][i], pu[2][i]), V(pv[0][i], pv[1][i], pv[2][i]);
+            const float a2 = rsl::length(rsl::cross(U * f->ux[i] + V * f->vx[i], U * f->uy[i] + V * f->vy[i]));
+            out[i] = K == DerivKind::FilterWidthP ? rsl::sqrt(a2) : a2;
+        }
+    } else {
+        for (int i = 0; i < n; ++i) {
+            const Vec3 U(pu[0][i], pu[1][i], pu[2][i]), V(pv[0][i], pv[1][i], pv[2][i]);
+            const float a2 = rsl::length(rsl::cross(U * du[i], V * dv[i]));
+            out[i] = K == DerivKind::FilterWidthP ? rsl::sqrt(a2) : a2;
+        }
+    }
+    store_running(x, out, in.p[0], 1);
 }
 
 // The value of register `reg` at lane i (component c).

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "compiler/frontend.h"
+#include "runtime/grid.h"
 #include "runtime/rsl_math.h"
 #include "runtime/simd.h"
 #include "runtime/vm.h"
@@ -83,6 +85,8 @@ const std::vector<Case>& cases() {
         {"log(a)", [](float a, float, float) { return rsl::log(a); }},
         {"sin(a)", [](float a, float, float) { return rsl::sin(a); }},
         {"cos(a)", [](float a, float, float) { return rsl::cos(a); }},
+        {"tan(a)", [](float a, float, float) { return rsl::tan(a); }},
+        {"pow(abs(a), 0.4)", [](float a, float, float) { return rsl::pow(rsl::abs(a), 0.4f); }},
         {"asin(a)", [](float a, float, float) { return rsl::asin(a); }},
         {"acos(a)", [](float a, float, float) { return rsl::acos(a); }},
         {"atan(a)", [](float a, float, float) { return rsl::atan(a); }},
@@ -159,3 +163,79 @@ surface t(varying float a = 0; varying float b = 0; varying float c = 0;
 }
 
 }  // namespace
+
+// The grid-wide derivative loops (runtime/grid_loops.inc): Du, Dv, Deriv, filterwidth, area and
+// calculatenormal of quadratics in u and v on a bare grid (u = i/(W-1), v = j/(H-1)), against their
+// closed forms where both neighbours run (central differences are exact for quadratics), on a
+// whole and a masked branch; and every target's bits equal the scalar target's at every lane.
+TEST(GridLoops, DerivativesMatchTheirClosedFormsAndTheSameBitsOnEveryTarget) {
+    TargetScope restore;
+    const mortar::bc::Program prog = compile(R"(
+surface t(output varying color r = 0; output varying color m = 0; output varying color k = 0;) {
+    float f = 3 * u * u + u * v;
+    point Q = point(u * 2, v * v, u * v);
+    r = color(Du(f), Dv(f), filterwidth(f));
+    m = color(area(Q), xcomp(calculatenormal(Q)), Deriv(f, u));
+    k = color(-1, -1, -1);
+    if (u > 0.5) {
+        k = color(Du(f), zcomp(calculatenormal(Q)), filterwidth(Q));
+    }
+}
+)");
+    mortar::GridOptions opt;
+    opt.width = 37;  // 16x16 tiles and ragged ones
+    opt.height = 23;
+    opt.capture = {"r", "m", "k", "u", "v"};
+    const float du = 1.0f / 36.0f, dv = 1.0f / 22.0f;
+    std::vector<std::vector<float>> reference;
+    for (const std::string& target : mortar::simd::available_targets()) {
+        std::string error;
+        ASSERT_TRUE(mortar::simd::use_target(target, error)) << error;
+        mortar::GridResult res;
+        ASSERT_TRUE(mortar::run_grid(prog, opt, res, error)) << error;
+        if (reference.empty()) {
+            for (int k = 0; k < 3; ++k) reference.push_back(res.values[static_cast<size_t>(k)].second);
+            int checked = 0;
+            for (int j = 0; j < opt.height; ++j)
+                for (int i = 0; i < opt.width; ++i) {
+                    // Central differences only away from the tiles' edges.
+                    const int ti = i % 16, tj = j % 16, tw = std::min(16, opt.width - (i - ti)), th = std::min(16, opt.height - (j - tj));
+                    if (ti == 0 || ti == tw - 1 || tj == 0 || tj == th - 1) continue;
+                    const size_t p = static_cast<size_t>(j * opt.width + i);
+                    const float u = res.values[3].second[p], v = res.values[4].second[p];
+                    const float* r = &res.values[0].second[3 * p];
+                    const float* m = &res.values[1].second[3 * p];
+                    const float* kk = &res.values[2].second[3 * p];
+                    const double fu = 6.0 * u + v, fv = u;  // d/du and d/dv of 3u^2 + uv
+                    EXPECT_NEAR(r[0], fu, 1e-4) << i << "," << j;
+                    EXPECT_NEAR(r[1], fv, 1e-4) << i << "," << j;
+                    EXPECT_NEAR(r[2], std::fabs(fu * du) + std::fabs(fv * dv), 1e-5) << i << "," << j;
+                    // Du(Q) = (2, 0, v), Dv(Q) = (0, 2v, u): their cross product (-2v^2, -2u, 4v).
+                    const double area = du * dv * std::sqrt(4.0 * v * v * v * v + 4.0 * u * u + 16.0 * v * v);
+                    EXPECT_NEAR(m[0], area, 1e-6) << i << "," << j;
+                    EXPECT_NEAR(m[1], -2.0 * v * v, 1e-4) << i << "," << j;
+                    EXPECT_NEAR(m[2], fu / 1.0 + 0.0, 1e-4) << i << "," << j;  // Dv(u) = 0 counts as 0
+                    const float u_left = res.values[3].second[p - 1];
+                    if (u > 0.5f && u_left > 0.5f) {
+                        EXPECT_NEAR(kk[0], fu, 1e-4) << i << "," << j;
+                        EXPECT_NEAR(kk[1], 4.0 * v, 1e-4) << i << "," << j;
+                        EXPECT_NEAR(kk[2], std::sqrt(area), 1e-5) << i << "," << j;
+                    } else if (u > 0.5f) {
+                        // The left neighbour does not run: the forward difference, (f(u + du) - f(u))/du.
+                        EXPECT_NEAR(kk[0], fu + 3.0 * du, 1e-4) << i << "," << j;
+                    } else {
+                        EXPECT_EQ(kk[0], -1.0f);  // masked lanes keep their value
+                    }
+                    ++checked;
+                }
+            EXPECT_GT(checked, 400);
+            continue;
+        }
+        for (int k = 0; k < 3; ++k) {
+            const std::vector<float>& got = res.values[static_cast<size_t>(k)].second;
+            int wrong = 0;
+            for (size_t i = 0; i < got.size(); ++i) wrong += bits(got[i]) != bits(reference[static_cast<size_t>(k)][i]);
+            EXPECT_EQ(wrong, 0) << opt.capture[static_cast<size_t>(k)] << " on " << target;
+        }
+    }
+}
