@@ -7,7 +7,7 @@
 /// One light's terms added into `sum` at lanes [0, n): light_lane at each (component-major
 /// arrays of kGridSize lanes a component; e one float a lane).
 template <Integral K>
-void light_loop(int n, float* sum, const float* L, const float* Cl, const float* Nn, const float* V, const float* e) {
+[[gnu::flatten]] void light_loop(int n, float* sum, const float* L, const float* Cl, const float* Nn, const float* V, const float* e) {
     for (int i = 0; i < n; ++i) {
         const Vec3 s0 = Lane<Vec3>::load<true>(sum, i), Li = Lane<Vec3>::load<true>(L, i), Ci = Lane<Vec3>::load<true>(Cl, i);
         Vec3 s;

@@ -15,8 +15,11 @@ template <auto F, class R, class... A> struct Lanes<F, R (*)(A...)> {
     static constexpr size_t K = sizeof...(A);
     using Result = std::decay_t<R>;
 
+    // Flattened: F and everything it calls are inlined here whatever the unit's inlining budget
+    // (kernels.cpp is large enough that GCC otherwise stops inlining the bigger functions, pow's and
+    // atan2's double-precision bodies, and a call in the loop keeps it scalar).
     template <unsigned VMask, size_t... I>
-    static void varying(Exec& x, const PInstr& in, std::index_sequence<I...>) {
+    [[gnu::flatten]] static void varying(Exec& x, const PInstr& in, std::index_sequence<I...>) {
         float* d = in.p[0];
         const int n = x.n;
         if (x.full) {
