@@ -285,6 +285,7 @@ std::vector<uint8_t> Shader::bytecode() const { return valid() ? bc::serialize(m
 struct ShadingSystem::Impl {
     PreprocessOptions preprocess;
     uint64_t budget = 50'000'000;
+    bool bandlimit = false;
     // slrender's default lights, compiled on first use.
     mutable std::once_flag rig_once;
     mutable std::vector<render::ShaderInstance> rig;
@@ -293,7 +294,7 @@ struct ShadingSystem::Impl {
     CompileResult finish(FrontEnd& fe, bool ok) const {
         CompileResult r;
         bc::Program prog;
-        if (ok) ok = fe.generate(prog);
+        if (ok) ok = fe.generate(prog, true, bandlimit);
         auto message = [&](MessageSeverity s, SourceLoc loc, const std::string& text) {
             CompileMessage m;
             m.severity = s;
@@ -360,12 +361,15 @@ void ShadingSystem::define(std::string name, std::string value) {
 
 void ShadingSystem::set_instruction_budget(uint64_t budget) { m_impl->budget = budget; }
 
+void ShadingSystem::set_bandlimit(bool on) { m_impl->bandlimit = on; }
+
 CompileResult ShadingSystem::compile_file(const std::string& path) const {
     if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".slo") == 0) {
         CompileResult r;
         std::string bytes, why;
         bc::Program prog;
-        if (!read_file(path, bytes, why) ||
+        if (m_impl->bandlimit) why = "set_bandlimit needs the shader's source (.sl); a compiled .slo cannot be bandlimited";
+        if (!why.empty() || !read_file(path, bytes, why) ||
             !bc::deserialize(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), prog, why)) {
             r.messages.push_back(CompileMessage{MessageSeverity::Error, path, 0, 0, why});
             r.text = fmt::format("{}: error: {}\n", path, why);

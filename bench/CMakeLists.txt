@@ -34,6 +34,12 @@ add_test(NAME study_smoke
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study/run.sh --smoke --study $<TARGET_FILE:bench_study>
                  --out ${CMAKE_CURRENT_BINARY_DIR}/study_smoke)
 
+# --bandlimit against supersampling, shader by shader (issue 19's figures, docs/study.md).
+add_executable(bench_bandlimit bandlimit_bench.cpp)
+target_link_libraries(bench_bandlimit PRIVATE mortar_compiler mortar_image)
+target_include_directories(bench_bandlimit PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(bench_bandlimit PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 # The SIMD kernels alone, per point and target (runtime/simd_*.cpp).
 add_executable(bench_simd simd_bench.cpp)
 target_link_libraries(bench_simd PRIVATE mortar_runtime benchmark::benchmark)

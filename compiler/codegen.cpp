@@ -158,6 +158,20 @@ private:
     void gen_light_statement(const Stmt& s);
     void gen_illuminance(const Stmt& s);
 
+    // --- bandlimiting (--bandlimit) ---
+    void note(SourceLoc loc, const std::string& what);
+    Reg smoothed_call(const Expr& e, Reg want);
+    Reg smooth1(const char* rule, const char* sig, Reg x, std::vector<Reg> before, std::vector<Reg> after, Reg want,
+                const Expr* source = nullptr);
+    bool smoothable_cond(const Expr& c);
+    Reg cond_weight(const Expr& c);
+    bool blendable(const Stmt& s, std::vector<const Symbol*>& assigned, std::unordered_set<const Symbol*>& declared);
+    bool blendable_expr(const Expr& e, std::vector<const Symbol*>& assigned);
+    bool gen_if_blended(const Stmt& s);
+    bool fract_source(const Expr& y, Reg& centre, Reg& width, Reg& period);
+    Reg bl_fract_assign(const Expr& e);
+    void bl_forget(const Symbol* written);
+
     // --- optimisation ---
     void remove_dead_code();
     void remove_overwritten_stores(std::vector<bool>& dead);
@@ -189,6 +203,14 @@ private:
     std::vector<LoopInfo> m_loops;
     std::vector<InlineInfo> m_inlines;
     int m_varying_depth = 0;  // varying constructs open around the code being generated
+    // --bandlimit: a variable's footprint width and centre, taken once per statement for all the
+    // operations on it there (cleared at each statement and at each assignment).
+    std::unordered_map<const Symbol*, std::pair<Reg, Reg>> m_bl_moments;
+    // --bandlimit's fract idiom over straight-line code: v = floor(x) (v -> x), then x -= v makes x
+    // the exact fract of its old value, whose footprint centre and width are kept here, so steps
+    // and comparisons on it are filtered as the pulse train they are.
+    std::unordered_map<const Symbol*, const Symbol*> m_bl_floor_of;
+    std::unordered_map<const Symbol*, std::pair<Reg, Reg>> m_bl_fract;
     uint32_t m_line_file = UINT32_MAX, m_line = 0;
     bool m_shader_frame = false;  // the shader's body runs in a function frame (a varying return)
 };
@@ -686,6 +708,7 @@ Reg Codegen::gen(const Expr& e, Reg want) {
     }
     case ExprKind::Unary: {
         if (e.op == TokKind::INC || e.op == TokKind::DEC) {
+            m_bl_moments.clear();
             Reg var = gen(*e.args[0]);
             Reg one = const_float(1.0f);
             if (e.args[0]->kind == ExprKind::Index) {
@@ -714,6 +737,7 @@ Reg Codegen::gen(const Expr& e, Reg want) {
         return d;
     }
     case ExprKind::Postfix: {
+        m_bl_moments.clear();
         Reg var = gen(*e.args[0]);
         Reg old = temp(var.kind, var.varying);
         emit(Op::MOV, old.id, var.id);
@@ -730,8 +754,17 @@ Reg Codegen::gen(const Expr& e, Reg want) {
     case ExprKind::Binary: return gen_binary(e, want);
     case ExprKind::Assign: return gen_assign(e, want);
     case ExprKind::Ternary: {
-        Reg c = gen(*e.args[0]);
         RegKind k = kind_of(e.type.base);
+        if (m_opts.bandlimit && vary(*e.args[0]) && smoothable_cond(*e.args[0]) &&
+            (k == RegKind::Float || k == RegKind::Triple)) {
+            // --bandlimit: a varying comparison selects by its smoothed weight, mix(b, a, w).
+            Reg w = cond_weight(*e.args[0]);
+            Reg a = convert(gen(*e.args[1]), k);
+            Reg b = convert(gen(*e.args[2]), k);
+            note(e.loc, "?: blended by its smoothed condition");
+            return emit_call(row_of("mix", "g(g,g,f)"), dest_for(want, k, true), {b, a, w});
+        }
+        Reg c = gen(*e.args[0]);
         if (const auto* cv = const_value(c)) {
             Reg r = gen(*e.args[(*cv)[0] != 0 ? 1 : 2], want);
             return convert(r, k, want);
@@ -872,6 +905,8 @@ Reg Codegen::gen_call(const Expr& e, Reg want) {
 Reg Codegen::gen_builtin(const Expr& e, Reg want) {
     const BuiltinOverload& b = *e.builtin;
     const std::string& name = b.name;
+    if (m_opts.bandlimit)
+        if (Reg r = smoothed_call(e, want); r.valid()) return r;
     // Component access compiles to opcodes, not calls.
     auto comp_index = [&](const std::string& n) { return n == "xcomp" ? 0.0f : n == "ycomp" ? 1.0f : 2.0f; };
     if ((name == "xcomp" || name == "ycomp" || name == "zcomp") && e.args.size() == 1) {
@@ -957,6 +992,7 @@ Reg Codegen::gen_builtin(const Expr& e, Reg want) {
         const BuiltinSlot* slot = i < b.args.size() ? &b.args[i]
                                 : b.extras == Extras::SameAsLast && !b.args.empty() ? &b.args.back() : nullptr;
         if (slot && slot->output) {
+            m_bl_moments.clear();
             all_const = false;
             if (a.kind == ExprKind::Index) {
                 Reg t = temp(kind_of(slot_type(*slot, e.binding).base), true);
@@ -996,6 +1032,8 @@ Reg Codegen::gen_builtin(const Expr& e, Reg want) {
 // Inlines a user function: formals alias the argument registers (non-output formals cannot be
 // assigned, so aliasing is safe); the body's locals get fresh registers for this instance.
 Reg Codegen::gen_inline(const Expr& e, Reg want) {
+    m_bl_floor_of.clear();  // --bandlimit's fract idiom is followed within straight-line code only
+    m_bl_fract.clear();
     (void)want;  // the result gets its own register: returns write it under partial masks
     const Function& f = *e.function;
     std::unordered_map<const Symbol*, Reg> frame;
@@ -1065,9 +1103,23 @@ void Codegen::store(const Expr& target, Reg value) {
 }
 
 Reg Codegen::gen_assign(const Expr& e, Reg want) {
+    m_bl_moments.clear();  // the variable it writes has new moments
     (void)want;
     const Expr& lhs = *e.args[0];
     const Expr& rhs = *e.args[1];
+    if (m_opts.bandlimit && lhs.kind == ExprKind::Ident && lhs.symbol) {
+        if (Reg r = bl_fract_assign(e); r.valid()) return r;
+        const Symbol* target = root(lhs.symbol);
+        bl_forget(target);
+        if (e.op == TokKind::ASSIGN && rhs.kind == ExprKind::Call && rhs.builtin && rhs.builtin->name == "floor" &&
+            rhs.args.size() == 1 && rhs.args[0]->kind == ExprKind::Ident && rhs.args[0]->symbol &&
+            root(rhs.args[0]->symbol) != target && vary(*rhs.args[0])) {
+            Reg dest = var_reg(lhs.symbol);
+            gen_into(rhs, dest);
+            m_bl_floor_of[target] = root(rhs.args[0]->symbol);
+            return dest;
+        }
+    }
     if (e.op == TokKind::ASSIGN) {
         if (lhs.kind == ExprKind::Ident) {
             Reg dest = var_reg(lhs.symbol);
@@ -1158,6 +1210,16 @@ void Codegen::gen_decl(const VarDecl& d, bool assigned_next) {
 }
 
 void Codegen::gen_if(const Stmt& s) {
+    m_bl_floor_of.clear();
+    m_bl_fract.clear();
+    struct Forget {  // nor does anything learnt inside a branch hold after it
+        Codegen& cg;
+        ~Forget() {
+            cg.m_bl_floor_of.clear();
+            cg.m_bl_fract.clear();
+        }
+    } forget{*this};
+    if (m_opts.bandlimit && gen_if_blended(s)) return;
     Reg c = gen(*s.cond);
     if (const auto* cv = const_value(c); cv && m_opts.optimize) {
         if ((*cv)[0] != 0)
@@ -1198,6 +1260,17 @@ void Codegen::gen_if(const Stmt& s) {
 }
 
 void Codegen::gen_loop(const Stmt& s) {
+    m_bl_floor_of.clear();
+    m_bl_fract.clear();
+    struct Forget {
+        Codegen& cg;
+        ~Forget() {
+            cg.m_bl_floor_of.clear();
+            cg.m_bl_fract.clear();
+        }
+    } forget{*this};
+    if (m_opts.bandlimit && s.cond && vary(*s.cond))
+        note(s.loc, "loop runs as written: its varying condition is point-sampled, its body smoothed");
     if (s.init) gen(*s.init);
     bool varying = (s.cond && vary(*s.cond)) || has_varying_exit(s);
     LoopInfo loop;
@@ -1314,6 +1387,7 @@ void Codegen::gen_illuminance(const Stmt& s) {
 
 void Codegen::gen_stmt(const Stmt& s) {
     if (m_diags.saturated()) return;
+    m_bl_moments.clear();
     set_line(s.loc);
     size_t mark = m_temps_in_use.size();
     switch (s.kind) {
@@ -1645,6 +1719,363 @@ bool Codegen::run() {
 }
 
 }  // namespace
+
+// --- bandlimiting ------------------------------------------------------------------------------
+//
+// --bandlimit (issue 19; Yang and Barnes 2018): a varying float x going into a nonlinear operation
+// is read as a gaussian whose mean is x at the footprint's centre (filtercenter) and whose standard
+// deviation is its footprint width over sqrt(12) (filterwidth: the box's spread over the sample's
+// cell); the operation becomes its mean under that gaussian (a __bl_* builtin,
+// runtime/bandlimit_kernels.h). Sums, products and mix are linear in each operand, so for
+// independent operands their means are already the smoothed values and they stay as written. A
+// varying comparison becomes the smoothed step of its difference, and ?: and `if` blend their two
+// sides by it. What cannot be smoothed is left point-sampled, and the notes say so.
+
+// Two expressions that compute the same value: the same pure tree over the same variables.
+bool same_value(const Expr& a, const Expr& b) {
+    if (a.kind != b.kind || a.op != b.op || a.args.size() != b.args.size()) return false;
+    switch (a.kind) {
+    case ExprKind::Number: return a.number == b.number;
+    case ExprKind::Ident: return a.symbol && root(a.symbol) == root(b.symbol);
+    case ExprKind::Binary:
+    case ExprKind::Unary: break;
+    case ExprKind::Call:
+        if (a.function || !a.builtin || a.builtin != b.builtin || (a.builtin->flags & (kBuiltinVarying | kBuiltinLighting)))
+            return false;
+        break;
+    default: return false;
+    }
+    if (a.kind == ExprKind::Unary && (a.op == TokKind::INC || a.op == TokKind::DEC)) return false;
+    for (size_t i = 0; i < a.args.size(); ++i)
+        if (!same_value(*a.args[i], *b.args[i])) return false;
+    return true;
+}
+
+void Codegen::bl_forget(const Symbol* written) {
+    m_bl_fract.erase(written);
+    m_bl_floor_of.erase(written);
+    for (auto it = m_bl_floor_of.begin(); it != m_bl_floor_of.end();)
+        it = it->second == written ? m_bl_floor_of.erase(it) : std::next(it);
+}
+
+// x -= v or x = x - v, where v = floor(x) came just before: x becomes its exact fract (floor
+// point-sampled), and its old centre and width are kept for the steps on it.
+Reg Codegen::bl_fract_assign(const Expr& e) {
+    const Expr& lhs = *e.args[0];
+    const Expr& rhs = *e.args[1];
+    const Symbol* x = root(lhs.symbol);
+    const Expr* v = nullptr;
+    if (e.op == TokKind::MINUS_ASSIGN) v = &rhs;
+    else if (e.op == TokKind::ASSIGN && rhs.kind == ExprKind::Binary && rhs.op == TokKind::MINUS &&
+             rhs.args[0]->kind == ExprKind::Ident && rhs.args[0]->symbol && root(rhs.args[0]->symbol) == x)
+        v = rhs.args[1].get();
+    if (!v || v->kind != ExprKind::Ident || !v->symbol) return {};
+    auto it = m_bl_floor_of.find(root(v->symbol));
+    if (it == m_bl_floor_of.end() || it->second != x || lhs.type.base != BaseType::Float) return {};
+    Reg xr = var_reg(lhs.symbol);
+    for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
+    Reg width = emit_call(row_of("filterwidth", "f(f)"), new_reg(RegKind::Float, true), {xr});
+    Reg centre = emit_call(row_of("filtercenter", "f(f)"), new_reg(RegKind::Float, true), {xr});
+    Reg whole = emit_call(row_of("floor", "f(f)"), temp(RegKind::Float, true), {xr});
+    emit(Op::SUB, xr.id, xr.id, whole.id);
+    bl_forget(x);
+    m_bl_fract[x] = {centre, width};
+    note(e.loc, "x - floor(x) kept exact (floor point-sampled there); steps and comparisons on it filtered as a pulse train");
+    return xr;
+}
+
+// y as a periodic ramp of a smooth value a: x - floor(x) after the idiom above, a - floor(a),
+// or mod(a, p) with p uniform. Gives a's centre and width, and the period.
+bool Codegen::fract_source(const Expr& y, Reg& centre, Reg& width, Reg& period) {
+    if (y.kind == ExprKind::Ident && y.symbol) {
+        auto it = m_bl_fract.find(root(y.symbol));
+        if (it == m_bl_fract.end()) return false;
+        centre = it->second.first;
+        width = it->second.second;
+        period = const_float(1);
+        return true;
+    }
+    const Expr* a = nullptr;
+    if (y.kind == ExprKind::Binary && y.op == TokKind::MINUS && y.args[1]->kind == ExprKind::Call && y.args[1]->builtin &&
+        y.args[1]->builtin->name == "floor" && y.args[1]->args.size() == 1 && same_value(*y.args[0], *y.args[1]->args[0])) {
+        a = y.args[0].get();
+        period = const_float(1);
+    } else if (y.kind == ExprKind::Call && y.builtin && y.builtin->name == "mod" && y.args.size() == 2 &&
+               y.type.base == BaseType::Float && !vary(*y.args[1])) {
+        a = y.args[0].get();
+        period = convert(gen(*y.args[1]), RegKind::Float);
+    }
+    if (!a || a->type.base != BaseType::Float || !vary(*a)) return false;
+    Reg ar = convert(gen(*a), RegKind::Float);
+    for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
+    width = emit_call(row_of("filterwidth", "f(f)"), temp(RegKind::Float, true), {ar});
+    centre = emit_call(row_of("filtercenter", "f(f)"), temp(RegKind::Float, true), {ar});
+    return true;
+}
+
+void Codegen::note(SourceLoc loc, const std::string& what) {
+    if (!m_opts.bandlimit_notes) return;
+    SourceLoc u = m_sm.user_loc(loc);
+    std::string where = u.valid() ? fmt::format("{}:{}", m_sm.file(u.file).path, u.line) : std::string("<builtin>");
+    std::string line = fmt::format("{}: {}", where, what);
+    auto& notes = *m_opts.bandlimit_notes;
+    if (std::find(notes.begin(), notes.end(), line) == notes.end()) notes.push_back(line);
+}
+
+// rule(before..., centre(x), width(x), after...) into a float.
+Reg Codegen::smooth1(const char* rule, const char* sig, Reg x, std::vector<Reg> before, std::vector<Reg> after, Reg want,
+                     const Expr* source) {
+    for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
+    const Symbol* var = source && source->kind == ExprKind::Ident && source->symbol ? root(source->symbol) : nullptr;
+    Reg width, centre;
+    if (auto it = var ? m_bl_moments.find(var) : m_bl_moments.end(); it != m_bl_moments.end()) {
+        width = it->second.first;
+        centre = it->second.second;
+    } else {
+        width = emit_call(row_of("filterwidth", "f(f)"), temp(RegKind::Float, true), {x});
+        centre = emit_call(row_of("filtercenter", "f(f)"), temp(RegKind::Float, true), {x});
+        if (var) m_bl_moments[var] = {width, centre};
+    }
+    before.push_back(centre);
+    before.push_back(width);
+    before.insert(before.end(), after.begin(), after.end());
+    return emit_call(row_of(rule, sig), dest_for(want, RegKind::Float, true), before);
+}
+
+Reg Codegen::smoothed_call(const Expr& e, Reg want) {
+    const BuiltinOverload& b = *e.builtin;
+    const std::string& name = b.name;
+    const size_t n = e.args.size();
+    auto is_float = [&](size_t i) { return i < n && e.args[i]->type.base == BaseType::Float && !e.args[i]->type.is_array(); };
+    auto varies = [&](size_t i) { return i < n && vary(*e.args[i]); };
+    const bool float_result = e.type.base == BaseType::Float;
+    auto fl = [&](size_t i) { return convert(gen(*e.args[i]), RegKind::Float); };
+
+    if (name == "sin" || name == "cos" || name == "floor" || name == "ceil" || name == "abs") {
+        if (n != 1 || !float_result || !varies(0)) return {};
+        note(e.loc, name + " smoothed");
+        std::string rule = "__bl_" + name;
+        return smooth1(rule.c_str(), "f(f,f)", fl(0), {}, {}, want, e.args[0].get());
+    }
+    if (name == "step") {
+        if (n != 2 || (!varies(1) && !varies(0))) return {};
+        if (!varies(0)) {
+            Reg c, w, p;
+            if (fract_source(*e.args[1], c, w, p)) {
+                note(e.loc, "step of a periodic ramp smoothed as its pulse train");
+                return emit_call(row_of("__bl_stepfract", "f(f,f,f,f)"), dest_for(want, RegKind::Float, true), {fl(0), c, w, p});
+            }
+        }
+        note(e.loc, "step smoothed (the gaussian's CDF)");
+        Reg edge = fl(0), x = fl(1);
+        if (edge.varying) {  // step(edge, x) = step(0, x - edge)
+            x = binary_op(TokKind::MINUS, x, edge, {});
+            edge = const_float(0);
+        }
+        return smooth1("__bl_step", "f(f,f,f)", x, {edge}, {}, want, varies(0) ? nullptr : e.args[1].get());
+    }
+    if (name == "mod") {
+        if (n != 2 || !float_result || !varies(0)) return {};
+        if (varies(1)) {
+            note(e.loc, "mod left point-sampled: its period varies");
+            return {};
+        }
+        note(e.loc, "mod smoothed");
+        Reg x = fl(0), p = fl(1);
+        return smooth1("__bl_mod", "f(f,f,f)", x, {}, {p}, want, e.args[0].get());
+    }
+    if ((name == "min" || name == "max") && n == 2 && float_result && is_float(0) && is_float(1)) {
+        if (!varies(0) && !varies(1)) return {};
+        const std::string rule = "__bl_" + name;
+        note(e.loc, name + " smoothed");
+        if (varies(0) && varies(1)) {  // max(a, b) = b + max(a - b, 0), and min alike
+            Reg a = fl(0), bb = fl(1);
+            Reg d = binary_op(TokKind::MINUS, a, bb, {});
+            Reg r = smooth1(rule.c_str(), "f(f,f,f)", d, {}, {const_float(0)}, {});
+            return binary_op(TokKind::PLUS, bb, r, want);
+        }
+        Reg a = fl(0), bb = fl(1);
+        Reg x = varies(0) ? a : bb, c = varies(0) ? bb : a;
+        return smooth1(rule.c_str(), "f(f,f,f)", x, {}, {c}, want, e.args[varies(0) ? 0 : 1].get());
+    }
+    if (name == "clamp" && n == 3 && float_result) {
+        if (!varies(0)) return {};
+        if (varies(1) || varies(2)) {
+            note(e.loc, "clamp left point-sampled: its bounds vary");
+            return {};
+        }
+        note(e.loc, "clamp smoothed");
+        Reg x = fl(0), lo = fl(1), hi = fl(2);
+        return smooth1("__bl_clamp", "f(f,f,f,f)", x, {}, {lo, hi}, want, e.args[0].get());
+    }
+    if (name == "smoothstep" && n == 3) {
+        if (!varies(2)) return {};
+        if (varies(0) || varies(1)) {
+            note(e.loc, "smoothstep left point-sampled: its edges vary");
+            return {};
+        }
+        note(e.loc, "smoothstep smoothed");
+        Reg e0 = fl(0), e1 = fl(1), x = fl(2);
+        return smooth1("__bl_smoothstep", "f(f,f,f,f)", x, {e0, e1}, {}, want, e.args[2].get());
+    }
+    if ((name == "noise" || name == "snoise") && n == 1 && varies(0)) {
+        const BaseType arg = e.args[0]->type.base;
+        const bool point_arg = arg == BaseType::Point || arg == BaseType::Vector || arg == BaseType::Normal;
+        if (!(point_arg || arg == BaseType::Float)) return {};
+        note(e.loc, name + " smoothed: pulled to its mean as the footprint outgrows its lattice");
+        Reg x = gen(*e.args[0]);
+        if (point_arg) x = convert(x, RegKind::Triple);
+        Reg value = temp(kind_of(e.type.base), true);
+        emit_call(static_cast<uint32_t>(b.index), value, {x});
+        for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
+        Reg width = emit_call(row_of("filterwidth", point_arg ? "f(p)" : "f(f)"), temp(RegKind::Float, true), {x});
+        Reg centre = const_float(name == "noise" ? 0.5f : 0.0f);
+        const bool triple = kind_of(e.type.base) == RegKind::Triple;
+        return emit_call(row_of("__bl_noise", triple ? "t(t,f,f)" : "f(f,f,f)"),
+                         dest_for(want, kind_of(e.type.base), true), {value, width, centre});
+    }
+    static const char* const kPointSampled[] = {"pow", "sqrt", "exp", "log", "tan", "asin", "acos", "atan",
+                                                "sign", "round", "pulse", "pulsetrain", "cellnoise", "pnoise",
+                                                "spline", "noise", "snoise", "inversesqrt"};
+    for (const char* p : kPointSampled)
+        if (name == p) {
+            bool any = false;
+            for (size_t i = 0; i < n; ++i) any |= varies(i);
+            if (any) note(e.loc, name + " left point-sampled: no rule for it");
+            break;
+        }
+    if (name == "texture" || name == "environment" || name == "shadow")
+        note(e.loc, name + " filtered by the texture system over the footprint (as without --bandlimit)");
+    return {};
+}
+
+// Conditions the pass can weigh: comparisons (not == or !=) of floats, and &&, || and ! of them.
+bool Codegen::smoothable_cond(const Expr& c) {
+    if (c.kind == ExprKind::Unary && c.op == TokKind::NOT) return smoothable_cond(*c.args[0]);
+    if (c.kind != ExprKind::Binary) return false;
+    if (c.op == TokKind::AND || c.op == TokKind::OR) return smoothable_cond(*c.args[0]) && smoothable_cond(*c.args[1]);
+    if (c.op != TokKind::LT && c.op != TokKind::LE && c.op != TokKind::GT && c.op != TokKind::GE) return false;
+    return c.args[0]->type.base == BaseType::Float && c.args[1]->type.base == BaseType::Float;
+}
+
+// The weight in [0, 1] of a condition smoothable_cond accepts: a < b is step(0, b - a) smoothed;
+// && multiplies (independent), || is a + b - a b, ! is 1 - a.
+Reg Codegen::cond_weight(const Expr& c) {
+    if (c.kind == ExprKind::Unary) return binary_op(TokKind::MINUS, const_float(1), cond_weight(*c.args[0]), {});
+    if (c.op == TokKind::AND || c.op == TokKind::OR) {
+        Reg a = cond_weight(*c.args[0]), b = cond_weight(*c.args[1]);
+        Reg ab = binary_op(TokKind::STAR, a, b, {});
+        if (c.op == TokKind::AND) return ab;
+        return binary_op(TokKind::MINUS, binary_op(TokKind::PLUS, a, b, {}), ab, {});
+    }
+    for (int side = 0; side < 2; ++side) {
+        // A periodic ramp against a uniform edge: the share of the footprint on the edge's upper side.
+        const Expr& y = *c.args[side];
+        const Expr& edge = *c.args[1 - side];
+        Reg centre, width, period;
+        if (vary(edge) || !fract_source(y, centre, width, period)) continue;
+        Reg above = emit_call(row_of("__bl_stepfract", "f(f,f,f,f)"), temp(RegKind::Float, true),
+                              {convert(gen(edge), RegKind::Float), centre, width, period});
+        note(c.loc, "comparison of a periodic ramp smoothed as its pulse train");
+        const bool y_above = (c.op == TokKind::GT || c.op == TokKind::GE) == (side == 0);
+        return y_above ? above : binary_op(TokKind::MINUS, const_float(1), above, {});
+    }
+    Reg a = gen(*c.args[0]), b = gen(*c.args[1]);
+    Reg d = c.op == TokKind::GT || c.op == TokKind::GE ? binary_op(TokKind::MINUS, a, b, {}) : binary_op(TokKind::MINUS, b, a, {});
+    if (!d.varying) {  // a uniform side of && or ||: exactly 0 or 1
+        Reg zero = const_float(0);
+        return binary_op(c.op == TokKind::GT || c.op == TokKind::LT ? TokKind::GT : TokKind::GE, d, zero, {});
+    }
+    note(c.loc, "comparison smoothed (the gaussian's CDF of its difference)");
+    return smooth1("__bl_step", "f(f,f,f)", d, {const_float(0)}, {}, {});
+}
+
+// Expressions whose only effects are assignments to whole float or triple variables.
+bool Codegen::blendable_expr(const Expr& e, std::vector<const Symbol*>& assigned) {
+    auto target = [&](const Expr& t) {
+        if (t.kind != ExprKind::Ident || !t.symbol || t.type.is_array()) return false;
+        RegKind k = kind_of(t.type.base);
+        if (k != RegKind::Float && k != RegKind::Triple) return false;
+        const Symbol* r = root(t.symbol);
+        if (std::find(assigned.begin(), assigned.end(), r) == assigned.end()) assigned.push_back(r);
+        return true;
+    };
+    if (e.kind == ExprKind::Assign && !target(*e.args[0])) return false;
+    if ((e.kind == ExprKind::Unary || e.kind == ExprKind::Postfix) && (e.op == TokKind::INC || e.op == TokKind::DEC) &&
+        !target(*e.args[0]))
+        return false;
+    if (e.kind == ExprKind::Call) {
+        if (e.function || !e.builtin) return false;
+        const BuiltinOverload& b = *e.builtin;
+        if (b.flags & (kBuiltinLighting | kBuiltinMessage) || b.name == "printf" || b.name == "random") return false;
+        for (const auto& slot : b.args)
+            if (slot.output) return false;
+    }
+    for (const auto& a : e.args)
+        if (a && !blendable_expr(*a, assigned)) return false;
+    return true;
+}
+
+bool Codegen::blendable(const Stmt& s, std::vector<const Symbol*>& assigned, std::unordered_set<const Symbol*>& declared) {
+    switch (s.kind) {
+    case StmtKind::Empty: return true;
+    case StmtKind::Expr: return blendable_expr(*s.expr, assigned);
+    case StmtKind::Block:
+        for (const auto& b : s.body)
+            if (!blendable(*b, assigned, declared)) return false;
+        return true;
+    case StmtKind::Decl:
+        for (const auto& d : s.decls) {
+            if (d.spec.is_extern || d.has_list_init) return false;
+            if (d.symbol) declared.insert(d.symbol);
+            if (d.init && !blendable_expr(*d.init, assigned)) return false;
+        }
+        return true;
+    case StmtKind::If:
+        if (!blendable_expr(*s.cond, assigned)) return false;
+        for (const auto& b : s.body)
+            if (!blendable(*b, assigned, declared)) return false;
+        return true;
+    default: return false;
+    }
+}
+
+// `if` on a varying smoothable condition whose branches only assign variables: both branches run
+// on every lane, from the same starting values, and each variable they assign ends as
+// mix(else value, then value, w). Returns false (nothing emitted) when the statement is not of
+// that form; it is then generated as written, point-sampled.
+bool Codegen::gen_if_blended(const Stmt& s) {
+    if (!vary(*s.cond)) return false;
+    if (!smoothable_cond(*s.cond)) {
+        note(s.loc, "if left point-sampled: its condition is not a comparison");
+        return false;
+    }
+    std::vector<const Symbol*> assigned;
+    std::unordered_set<const Symbol*> declared;
+    for (const auto& b : s.body)
+        if (!blendable(*b, assigned, declared)) {
+            note(s.loc, "if left point-sampled: a branch does more than assign variables");
+            return false;
+        }
+    std::vector<Reg> vars, start;
+    for (const Symbol* v : assigned) {
+        if (declared.count(v)) continue;
+        vars.push_back(var_reg(v));
+    }
+    Reg w = cond_weight(*s.cond);
+    for (const Reg& r : vars) start.push_back(move_into(r, temp(r.kind, true)));
+    gen_stmt(*s.body[0]);
+    std::vector<Reg> then_values;
+    for (size_t i = 0; i < vars.size(); ++i) {
+        then_values.push_back(move_into(vars[i], temp(vars[i].kind, true)));
+        move_into(start[i], vars[i]);
+    }
+    if (s.body.size() > 1) gen_stmt(*s.body[1]);
+    set_line(s.loc);
+    for (size_t i = 0; i < vars.size(); ++i) emit_call(row_of("mix", "g(g,g,f)"), vars[i], {vars[i], then_values[i], w});
+    note(s.loc, "if blended by its smoothed condition");
+    return true;
+}
 
 bool generate_code(const Program& program, const SourceManager& sm, Diagnostics& diags,
                    const CodegenOptions& options, bc::Program& out) {

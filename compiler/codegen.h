@@ -2,6 +2,9 @@
 // inlined user functions, register reuse and dead-code removal.
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "compiler/ast.h"
 #include "compiler/diagnostics.h"
 #include "runtime/bytecode.h"
@@ -10,6 +13,11 @@ namespace mortar {
 
 struct CodegenOptions {
     bool optimize = true;  // constant folding and dead-code removal
+    /// --bandlimit: each nonlinear operation on a varying float becomes its mean under the
+    /// footprint's gaussian (docs/architecture.md, "Bandlimiting"); varying conditionals blend.
+    bool bandlimit = false;
+    /// Where the pass says what it did at each place ("file:line: what"), if not null.
+    std::vector<std::string>* bandlimit_notes = nullptr;
 };
 
 /// Generates `out` from a program that passed the checker. Reports what it cannot generate (a

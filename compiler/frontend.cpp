@@ -41,10 +41,13 @@ bool FrontEnd::finish() {
 
 namespace mortar {
 
-bool FrontEnd::generate(bc::Program& out, bool optimize) {
+bool FrontEnd::generate(bc::Program& out, bool optimize, bool bandlimit) {
     if (diags.has_errors() || !program.shader) return false;
     CodegenOptions options;
     options.optimize = optimize;
+    options.bandlimit = bandlimit;
+    bandlimit_notes.clear();
+    options.bandlimit_notes = &bandlimit_notes;
     return generate_code(program, sources, diags, options, out);
 }
 

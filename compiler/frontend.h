@@ -25,7 +25,11 @@ struct FrontEnd {
     bool run_text(const std::string& path, std::string text, const PreprocessOptions& options);
 
     /// Generates bytecode from a program that checked cleanly; false (with diagnostics) otherwise.
-    bool generate(bc::Program& out, bool optimize = true);
+    /// `bandlimit`: the smoothed shader (--bandlimit), with what the pass did in bandlimit_notes.
+    bool generate(bc::Program& out, bool optimize = true, bool bandlimit = false);
+
+    /// After generate(..., bandlimit = true): "file:line: what the pass did there", in code order.
+    std::vector<std::string> bandlimit_notes;
 
     /// The files the preprocessor read from disk: the main file first (for run_file), then each
     /// #included one in the order first read, each once. Complete up to the point where

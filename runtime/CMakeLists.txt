@@ -9,6 +9,7 @@ add_library(mortar_runtime STATIC
   noise.cpp
   vm.cpp
   kernels.cpp
+  bandlimit_kernels.cpp
   grid.cpp
   camera_spaces.cpp
   profile.cpp

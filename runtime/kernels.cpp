@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "runtime/bandlimit_kernels.h"
 #include "runtime/builtin_rows.h"
 #include "runtime/hash.h"
 #include "runtime/lighting.h"
@@ -1429,7 +1430,7 @@ Kernel select_builtin(uint32_t row, const PInstr& in, const SelectContext& c) {
     if (row >= kBuiltinRowCount) return nullptr;
     const BuiltinRow& r = kBuiltinRows[row];
     auto it = registry().find(std::string(r.name) + " " + r.signature);
-    if (it == registry().end()) return nullptr;
+    if (it == registry().end()) return select_bandlimit_builtin(std::string(r.name) + " " + r.signature, in);
     return it->second(in, c);
 }
 

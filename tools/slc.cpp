@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
     std::string input;
     std::vector<std::string> includes, defines;
     std::string output;
-    bool check_only = false, assembly = false, no_opt = false;
+    bool check_only = false, assembly = false, no_opt = false, bandlimit = false;
     CLI::Option* file = app.add_option("file", input, "the shader source (.sl)");
     app.add_option("-I", includes, "add DIR to the #include search path (after the shader's folder)")
         ->type_name("DIR")->allow_extra_args(false);
@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
                                  "NAME being the shader's name)")->type_name("FILE");
     app.add_flag("-S", assembly, "print the bytecode as assembly, each instruction under its source line");
     app.add_flag("--no-optimize", no_opt, "no constant folding or dead-code removal");
+    app.add_flag("--bandlimit", bandlimit, "compile the shader's smoothed version: each nonlinear operation averaged "
+                                           "over the footprint's gaussian (-S lists what the pass did)");
     if (int status = mortar::tools::parse_command_line(app, argc, argv, file); status >= 0) return status;
 
     mortar::PreprocessOptions pp;
@@ -40,7 +42,7 @@ int main(int argc, char** argv) {
     mortar::FrontEnd fe;
     bool ok = fe.run_file(input, pp);
     mortar::bc::Program prog;
-    if (ok && !check_only) ok = fe.generate(prog, !no_opt);
+    if (ok && !check_only) ok = fe.generate(prog, !no_opt, bandlimit);
     std::string report = fe.report();
     if (!report.empty()) std::fputs(report.c_str(), stderr);
     if (!ok) return 1;
@@ -51,6 +53,12 @@ int main(int argc, char** argv) {
                 if (fe.sources.file(f).path == file) return std::string(fe.sources.line_text(f, line));
             return std::string();
         });
+        if (bandlimit) {
+            std::string notes = "; --bandlimit:\n";
+            for (const auto& n : fe.bandlimit_notes) notes += "; " + n + "\n";
+            if (fe.bandlimit_notes.empty()) notes += "; nothing to smoothe (no nonlinear operation on a varying value)\n";
+            text = notes + text;
+        }
         std::fputs(text.c_str(), stdout);
         if (output.empty()) return 0;
     }

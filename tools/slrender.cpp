@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
     std::vector<float> camera, look_at, background;
     bool progress = false;
     float fov = 30.0f;
-    bool stats = false, check_nan = false, profile = false;
+    bool stats = false, check_nan = false, profile = false, bandlimit = false;
     std::vector<float> crop;
     app.add_option("shader", shader, "the surface shader: a .sl or .slo file, or a shipped shader's name (default: brick)");
     app.add_option("-o,--output", output, "the image to write; the format follows the extension (default: NAME.png)");
@@ -130,6 +130,8 @@ int main(int argc, char** argv) {
         ->type_name("NAME");
     app.add_option("--filter", filter, "pixel reconstruction: box, or gaussian (radius 1.5 pixels)")
         ->check(CLI::IsMember({"box", "gaussian"}));
+    app.add_flag("--bandlimit", bandlimit, "shade with the surface shader's smoothed version (slc --bandlimit): each "
+                                           "nonlinear operation averaged over the sample's footprint");
     app.add_option("--seed", seed, "seed of the jitter and of random()");
     app.add_option("--noise", noise_name, "the noise behind noise(), snoise() and pnoise(): gradient (the lecture's), "
                                           "value, improved (Perlin 2002) or simplex")
@@ -226,6 +228,7 @@ int main(int argc, char** argv) {
         if (!background.empty()) so.background = std::array<float, 3>{background[0], background[1], background[2]};
         for (const char* flag : {"--atmosphere", "--imager"})
             if (app.count(flag)) std::fprintf(stderr, "warning: --serve ignores %s (the preview has no atmosphere or imager stage)\n", flag);
+        if (bandlimit) std::fprintf(stderr, "warning: --serve ignores --bandlimit (the preview compiles shaders as written)\n");
         for (const char* flag : {"--output", "--object", "--res", "--spp", "--param", "--aov", "--crop", "--filter",
                                  "--seed", "--noise", "--stats", "--profile", "--check-nan", "--progress"})
             if (app.count(flag))
@@ -257,7 +260,7 @@ int main(int argc, char** argv) {
         auto t0 = std::chrono::steady_clock::now();
         std::string name = shader.empty() ? "brick" : shader, error;
         render::ShaderInstance surface;
-        if (!tools::load_named_shader(name, includes, surface.program, error, sources)) {
+        if (!tools::load_named_shader(name, includes, surface.program, error, sources, bandlimit)) {
             if (!error.empty()) std::fprintf(stderr, "error: %s\n", error.c_str());
             return 1;
         }

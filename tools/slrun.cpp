@@ -63,7 +63,9 @@ int main(int argc, char** argv) {
     app.add_option("--noise", noise_name, "the noise behind noise(), snoise() and pnoise(): gradient, value, improved or simplex")
         ->check(CLI::IsMember({"gradient", "value", "improved", "simplex"}));
     app.add_option("-I", includes, "#include search path for a .sl file")->type_name("DIR")->allow_extra_args(false);
-    bool stats = false, profile = false;
+    bool stats = false, profile = false, bandlimit = false;
+    app.add_flag("--bandlimit", bandlimit, "run the shader's smoothed version (slc --bandlimit); the footprint is the "
+                                           "grid's: |Du(x) du| + |Dv(x) dv|");
     app.add_flag("--stats", stats, "print the VM's instructions and its CPU time after the output");
     app.add_flag("--profile", profile, "print where the shader's time goes, per source line (its includes' too), "
                                        "most expensive first, after the output");
@@ -73,7 +75,7 @@ int main(int argc, char** argv) {
     if (int status = mortar::tools::apply_simd_option(simd_target); status >= 0) return status;
     mortar::bc::Program prog;
     std::string error;
-    if (!mortar::tools::load_shader(input, includes, prog, error)) {
+    if (!mortar::tools::load_shader(input, includes, prog, error, nullptr, bandlimit)) {
         if (!error.empty()) std::fprintf(stderr, "error: %s\n", error.c_str());
         return 1;
     }

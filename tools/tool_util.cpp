@@ -47,9 +47,13 @@ bool write_file_atomically(const std::string& path, const std::vector<uint8_t>& 
 }
 
 bool load_shader(const std::string& path, const std::vector<std::string>& includes, bc::Program& out,
-                 std::string& error, std::vector<std::string>* files_read) {
+                 std::string& error, std::vector<std::string>* files_read, bool bandlimit) {
     if (files_read) files_read->clear();
     if (path.size() >= 4 && path.substr(path.size() - 4) == ".slo") {
+        if (bandlimit) {
+            error = fmt::format("{}: --bandlimit needs the shader's source (.sl); a compiled .slo cannot be bandlimited", path);
+            return false;
+        }
         std::string bytes, why;
         if (!read_file(path, bytes, why)) {
             error = fmt::format("{}: {}", path, why);
@@ -64,7 +68,7 @@ bool load_shader(const std::string& path, const std::vector<std::string>& includ
     FrontEnd fe;
     PreprocessOptions pp;
     pp.include_dirs = includes;
-    bool ok = fe.run_file(path, pp) && fe.generate(out);
+    bool ok = fe.run_file(path, pp) && fe.generate(out, true, bandlimit);
     if (files_read) *files_read = fe.files_read();
     std::string report = fe.report();
     if (!report.empty()) std::fputs(report.c_str(), stderr);
@@ -73,14 +77,14 @@ bool load_shader(const std::string& path, const std::vector<std::string>& includ
 }
 
 bool load_named_shader(const std::string& spec, const std::vector<std::string>& includes, bc::Program& out,
-                       std::string& error, std::vector<std::string>* files_read) {
+                       std::string& error, std::vector<std::string>* files_read, bool bandlimit) {
     if (files_read) files_read->clear();
     std::error_code ec;
     if (std::filesystem::exists(spec, ec) || spec.find('/') != std::string::npos ||
         spec.find('.') != std::string::npos || !embedded_shader(spec))
-        return load_shader(spec, includes, out, error, files_read);
+        return load_shader(spec, includes, out, error, files_read, bandlimit);
     FrontEnd fe;
-    bool ok = fe.run_text(spec + ".sl", embedded_shader(spec), {}) && fe.generate(out);
+    bool ok = fe.run_text(spec + ".sl", embedded_shader(spec), {}) && fe.generate(out, true, bandlimit);
     if (!ok) error = fe.report();
     return ok;
 }

@@ -19,14 +19,15 @@ bool write_file_atomically(const std::string& path, const std::vector<uint8_t>& 
 /// Loads a shader: a .slo file is read and verified; anything else is compiled as source (with
 /// diagnostics printed to stderr). False with `error` set (empty if diagnostics were printed).
 /// `files_read`, if given, receives the source files the compile read (FrontEnd::files_read), even
-/// when it failed; it is left empty for a .slo file.
+/// when it failed; it is left empty for a .slo file. `bandlimit` compiles the smoothed shader
+/// (--bandlimit); a .slo file cannot be bandlimited (an error: the pass needs the source).
 bool load_shader(const std::string& path, const std::vector<std::string>& includes, bc::Program& out,
-                 std::string& error, std::vector<std::string>* files_read = nullptr);
+                 std::string& error, std::vector<std::string>* files_read = nullptr, bool bandlimit = false);
 
 /// A shader named on a command line: a .sl or .slo path, or the name of a shipped shader
 /// ("brick", "distantlight", ...).
 bool load_named_shader(const std::string& spec, const std::vector<std::string>& includes, bc::Program& out,
-                       std::string& error, std::vector<std::string>* files_read = nullptr);
+                       std::string& error, std::vector<std::string>* files_read = nullptr, bool bandlimit = false);
 
 /// A parameter setting NAME=V1[,V2,...] or NAME="text", checked against the shader's parameters:
 /// an unknown name lists the known ones; a wrong count says what the type wants (a triple also

@@ -231,6 +231,10 @@ public:
     /// Instructions one chunk may execute before a run stops with an error (default 50 million),
     /// so a runaway shader cannot hang the host.
     MORTAR_API void set_instruction_budget(uint64_t budget);
+    /// Compile each shader's bandlimited version from here on (slc's --bandlimit): every nonlinear
+    /// operation on a varying value becomes its average over the sample's footprint (a gaussian of
+    /// the footprint's variance). Source only: compile_file of a .slo then fails.
+    MORTAR_API void set_bandlimit(bool on);
 
     /// Compiles the .sl file at `path`, or loads and verifies a .slo file (by its extension).
     MORTAR_API CompileResult compile_file(const std::string& path) const;
