@@ -1197,6 +1197,15 @@ void Codegen::gen_decl(const VarDecl& d, bool assigned_next) {
     }
     if (d.init) {
         gen_into(*d.init, r);
+        if (m_opts.bandlimit && d.symbol) {
+            // float v = floor(x): the first half of the fract idiom (see gen_assign).
+            const Expr& in = *d.init;
+            const Symbol* v = root(d.symbol);
+            bl_forget(v);
+            if (in.kind == ExprKind::Call && in.builtin && in.builtin->name == "floor" && in.args.size() == 1 &&
+                in.args[0]->kind == ExprKind::Ident && in.args[0]->symbol && vary(*in.args[0]))
+                m_bl_floor_of[v] = root(in.args[0]->symbol);
+        }
         return;
     }
     // Locals start at zero (an empty string): a grid never sees values left by the previous one.
@@ -1887,13 +1896,13 @@ Reg Codegen::smoothed_call(const Expr& e, Reg want) {
     if ((name == "min" || name == "max") && n == 2 && float_result && is_float(0) && is_float(1)) {
         if (!varies(0) && !varies(1)) return {};
         const std::string rule = "__bl_" + name;
-        note(e.loc, name + " smoothed");
-        if (varies(0) && varies(1)) {  // max(a, b) = b + max(a - b, 0), and min alike
-            Reg a = fl(0), bb = fl(1);
-            Reg d = binary_op(TokKind::MINUS, a, bb, {});
-            Reg r = smooth1(rule.c_str(), "f(f,f,f)", d, {}, {const_float(0)}, {});
-            return binary_op(TokKind::PLUS, bb, r, want);
+        if (varies(0) && varies(1)) {
+            // The difference's spread, from its derivatives, is not bounded by the operands' ranges
+            // (two bounded values can give a mean far outside them): left as written.
+            note(e.loc, name + " left point-sampled: both operands vary");
+            return {};
         }
+        note(e.loc, name + " smoothed");
         Reg a = fl(0), bb = fl(1);
         Reg x = varies(0) ? a : bb, c = varies(0) ? bb : a;
         return smooth1(rule.c_str(), "f(f,f,f)", x, {}, {c}, want, e.args[varies(0) ? 0 : 1].get());

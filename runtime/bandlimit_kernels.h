@@ -37,7 +37,7 @@ float stepfract(float edge, float m, float w, float period) noexcept;
 float noise(float n, float w, float centre) noexcept;
 /// The decay of gradient noise's mean under a gaussian of standard deviation sigma, exp(-k sigma^2):
 /// k fitted to the noise's own gaussian averages (tests/compiler/bandlimit_pass_test.cpp checks it).
-inline constexpr double kNoiseDecay = 9.0;
+inline constexpr double kNoiseDecay = 6.5;
 
 /// E[fract(x)] for x ~ N(m, s^2).
 double fract_mean(double m, double s) noexcept;

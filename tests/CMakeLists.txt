@@ -77,7 +77,7 @@ add_executable(render_tests render/render_test.cpp render/textures_test.cpp rend
 target_sources(render_tests PRIVATE render/native_match_test.cpp render/footprint_render_test.cpp)
 target_sources(render_tests PRIVATE render/classic_test.cpp render/displacement_test.cpp render/projection_test.cpp)
 target_sources(render_tests PRIVATE render/stages_test.cpp render/shipped_test.cpp)
-target_sources(render_tests PRIVATE render/shadow_test.cpp)
+target_sources(render_tests PRIVATE render/shadow_test.cpp render/bandlimit_render_test.cpp)
 target_link_libraries(render_tests PRIVATE mortar_compiler mortar_render GTest::gtest GTest::gtest_main)
 target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(render_tests PRIVATE MORTAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
