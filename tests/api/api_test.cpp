@@ -202,6 +202,46 @@ TEST(ShadingSystem, BatchRowsGiveDerivativesInBothDirections) {
     EXPECT_FALSE(sys.run(s, b, r, &error));
 }
 
+TEST(ShadingSystem, SetBandlimitCompilesTheSmoothedShader) {
+    // step(0.5, u) over rows of 41 points, u = i / 40, du = 1 / 40: without a renderer's footprint
+    // filterwidth(u) is |Du(u) du| = du, so the smoothed step is Phi((u - 0.5) / (du / sqrt(12))).
+    mortar::ShadingSystem sys;
+    sys.set_bandlimit(true);
+    mortar::Shader s = compile(sys, "surface b(output varying float o = 0) { o = step(0.5, u); }");
+    const int w = 41, h = 3;
+    std::vector<float> u(w * h), v(w * h), du(w * h, 1.0f / (w - 1)), dv(w * h, 0.5f);
+    for (int j = 0; j < h; ++j)
+        for (int i = 0; i < w; ++i) {
+            u[static_cast<size_t>(j * w + i)] = static_cast<float>(i) / (w - 1);
+            v[static_cast<size_t>(j * w + i)] = static_cast<float>(j) / (h - 1);
+        }
+    mortar::Batch b;
+    b.size = w * h;
+    b.row_length = w;
+    b.set("u", u.data()).set("v", v.data()).set("du", du.data()).set("dv", dv.data());
+    b.outputs = {"o"};
+    mortar::BatchResult r;
+    std::string error;
+    ASSERT_TRUE(sys.run(s, b, r, &error)) << error;
+    const double sigma = 1.0 / (w - 1) / std::sqrt(12.0);
+    for (size_t i = 0; i < b.size; ++i) {
+        const double want = 0.5 * std::erfc(-(u[i] - 0.5) / sigma / std::sqrt(2.0));
+        ASSERT_NEAR((*r.find("o"))[i], want, 1e-5) << i;
+    }
+    EXPECT_NEAR((*r.find("o"))[20], 0.5, 1e-6);  // on the edge: half
+    EXPECT_GT((*r.find("o"))[21], 0.99);          // a step away: sqrt(12) sigmas
+    // A compiled .slo has no source to smooth: a message, no shader.
+    mortar::test::TempDir dir;
+    mortar::ShadingSystem plain;
+    mortar::CompileResult c = plain.compile_string("surface q() { Ci = step(0.5, u); }", "q.sl");
+    ASSERT_TRUE(c.ok());
+    std::vector<uint8_t> bytes = c.shader.bytecode();
+    std::string slo = dir.write("q.slo", std::string(bytes.begin(), bytes.end()));
+    mortar::CompileResult again = sys.compile_file(slo);
+    EXPECT_FALSE(again.ok());
+    EXPECT_NE(again.text.find("set_bandlimit needs the shader's source"), std::string::npos) << again.text;
+}
+
 TEST(ShadingSystem, VaryingParametersFromTheBatchAndPrintf) {
     mortar::ShadingSystem sys;
     mortar::Shader s = compile(sys, "surface v(varying float k = 0; uniform float g = 2) {"

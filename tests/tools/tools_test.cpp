@@ -77,6 +77,33 @@ TEST(Tools, SlcAssemblyListing) {
     EXPECT_NE(out.find(" MUL "), std::string::npos) << out;
 }
 
+TEST(Tools, SlcBandlimitListsWhatThePassMadeOfEachLine) {
+    // The brick's lines as the pass treats them: the row test is a comparison of mod(tt * 0.5, 1)
+    // (a periodic ramp), the if blends, ss -= sbrick completes the fract idiom, the steps are pulse
+    // trains; sqrt stays point-sampled with its reason; and the listing uses the __bl_ builtins.
+    std::string out, err;
+    ASSERT_EQ(run(slc("-S --bandlimit " + kSrc + "/shaders/brick.sl -o /dev/null"), &out, &err), 0) << err;
+    EXPECT_NE(out.find("brick.sl:17: comparison of a periodic ramp smoothed as its pulse train\n"), std::string::npos) << out;
+    EXPECT_NE(out.find("brick.sl:17: if blended by its smoothed condition\n"), std::string::npos) << out;
+    EXPECT_NE(out.find("brick.sl:21: x - floor(x) kept exact"), std::string::npos) << out;
+    EXPECT_NE(out.find("brick.sl:23: step of a periodic ramp smoothed as its pulse train\n"), std::string::npos) << out;
+    EXPECT_NE(out.find("__bl_stepfract"), std::string::npos) << out;
+    ASSERT_EQ(run(slc("-S --bandlimit " + kSrc + "/shaders/wood.sl -o /dev/null"), &out, &err), 0) << err;
+    EXPECT_NE(out.find("wood.sl:9: sqrt left point-sampled: no rule for it\n"), std::string::npos) << out;
+    // Without the flag there is no such listing and no smoothed builtin.
+    ASSERT_EQ(run(slc("-S " + kSrc + "/shaders/brick.sl -o /dev/null"), &out, &err), 0) << err;
+    EXPECT_EQ(out.find("--bandlimit"), std::string::npos);
+    EXPECT_EQ(out.find("__bl_"), std::string::npos);
+}
+
+TEST(Tools, BandlimitNeedsTheSourceNotASlo) {
+    TempDir dir;
+    std::string slo = dir.file("brick.slo"), out, err;
+    ASSERT_EQ(run(slc(kSrc + "/shaders/brick.sl -o " + slo), &out, &err), 0) << err;
+    EXPECT_EQ(run(slrun("--bandlimit " + slo), &out, &err), 1);
+    EXPECT_NE(err.find("brick.slo: --bandlimit needs the shader's source (.sl)"), std::string::npos) << err;
+}
+
 TEST(Tools, AFailedWriteLeavesNothingBehind) {
     TempDir dir;
     std::string out, err;
