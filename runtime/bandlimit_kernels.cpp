@@ -19,6 +19,7 @@ double Phi(double z) { return z > 9 ? 1.0 : z < -9 ? 0.0 : 0.5 * std::erfc(-z * 
 double pdf(double z) { return std::fabs(z) > 9 ? 0.0 : 0.39894228040143267794 * std::exp(-0.5 * z * z); }
 
 // The standard deviation of x for footprint width w; 0 for a point (or a width that is no number).
+// A mean that is not finite is point-sampled too (the closed forms would give 0 * inf there).
 double sigma_of(float w) { return w > 0 && std::isfinite(w) ? kSigmaPerWidth * static_cast<double>(w) : 0.0; }
 
 // E[max(y, 0)] for y ~ N(mu, s^2), s > 0: mu Phi(mu / s) + s phi(mu / s).
@@ -59,13 +60,13 @@ double fract_mean(double m, double s) noexcept {
 
 float step(float edge, float m, float w) noexcept {
     const double s = sigma_of(w);
-    if (s == 0) return m < edge ? 0.0f : 1.0f;
+    if (s == 0 || !std::isfinite(m)) return m < edge ? 0.0f : 1.0f;
     return narrow(Phi((static_cast<double>(m) - edge) / s));
 }
 
 float floor(float m, float w) noexcept {
     const double s = sigma_of(w);
-    if (s == 0) return std::floor(m);
+    if (s == 0 || !std::isfinite(m)) return std::floor(m);
     return narrow(static_cast<double>(m) - fract_mean(m, s));
 }
 
@@ -73,33 +74,33 @@ float ceil(float m, float w) noexcept { return -floor(-m, w); }
 
 float mod(float m, float w, float period) noexcept {
     const double s = sigma_of(w);
-    if (s == 0 || !(period > 0)) return rsl::mod(m, period);
+    if (s == 0 || !(period > 0) || !std::isfinite(m)) return rsl::mod(m, period);
     const double p = period;
     return narrow(p * fract_mean(m / p, s / p));
 }
 
 float abs(float m, float w) noexcept {
     const double s = sigma_of(w);
-    if (s == 0) return std::fabs(m);
+    if (s == 0 || !std::isfinite(m)) return std::fabs(m);
     // The folded normal's mean: |x| = max(x, 0) + max(-x, 0).
     return narrow(ramp_mean(m, s) + ramp_mean(-static_cast<double>(m), s));
 }
 
 float max(float m, float w, float c) noexcept {
     const double s = sigma_of(w);
-    if (s == 0) return std::max(m, c);
+    if (s == 0 || !std::isfinite(m)) return std::max(m, c);
     return narrow(c + ramp_mean(static_cast<double>(m) - c, s));
 }
 
 float min(float m, float w, float c) noexcept {
     const double s = sigma_of(w);
-    if (s == 0) return std::min(m, c);
+    if (s == 0 || !std::isfinite(m)) return std::min(m, c);
     return narrow(m - ramp_mean(static_cast<double>(m) - c, s));
 }
 
 float clamp(float m, float w, float lo, float hi) noexcept {
     const double s = sigma_of(w);
-    if (s == 0 || !(lo <= hi)) return rsl::clamp(m, lo, hi);
+    if (s == 0 || !(lo <= hi) || !std::isfinite(m)) return rsl::clamp(m, lo, hi);
     // clamp(x, lo, hi) = lo + max(x - lo, 0) - max(x - hi, 0) for lo <= hi.
     const double x = m;
     return narrow(lo + ramp_mean(x - lo, s) - ramp_mean(x - hi, s));
@@ -107,19 +108,19 @@ float clamp(float m, float w, float lo, float hi) noexcept {
 
 float sin(float m, float w) noexcept {
     const double s = sigma_of(w);
-    if (s == 0) return rsl::sin(m);
+    if (s == 0 || !std::isfinite(m)) return rsl::sin(m);
     return narrow(std::sin(static_cast<double>(m)) * std::exp(-0.5 * s * s));
 }
 
 float cos(float m, float w) noexcept {
     const double s = sigma_of(w);
-    if (s == 0) return rsl::cos(m);
+    if (s == 0 || !std::isfinite(m)) return rsl::cos(m);
     return narrow(std::cos(static_cast<double>(m)) * std::exp(-0.5 * s * s));
 }
 
 float smoothstep(float e0, float e1, float m, float w) noexcept {
     const double s = sigma_of(w);
-    if (s == 0 || !(e1 > e0)) return rsl::smoothstep(e0, e1, m);
+    if (s == 0 || !(e1 > e0) || !std::isfinite(m)) return rsl::smoothstep(e0, e1, m);
     // t = (x - e0) / (e1 - e0) ~ N(mt, st^2); E = E[3t^2 - 2t^3; 0 < t < 1] + P(t >= 1), from the
     // standard normal's partial moments M_k over [a, b] (M_k = (k-1) M_(k-2) + a^(k-1) phi(a) - b^(k-1) phi(b)).
     const double d = static_cast<double>(e1) - e0, mt = (m - static_cast<double>(e0)) / d, st = s / d;
@@ -158,7 +159,7 @@ float stepfract(float edge, float m, float w, float period) noexcept {
 
 float noise(float n, float w, float centre) noexcept {
     const double s = sigma_of(w);
-    if (s == 0) return n;
+    if (s == 0 || !std::isfinite(n)) return n;
     return narrow(centre + (static_cast<double>(n) - centre) * std::exp(-kNoiseDecay * s * s));
 }
 
