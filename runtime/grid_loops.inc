@@ -32,8 +32,8 @@ inline void screen_diff_loop(const GridDerivs& g, const float* p, float* dx, flo
         const float pc = p[i], pr = p[i + 1], pl = p[i - 1], pd = p[i + w], pu = p[i - w];
         const float cx = (pr - pl) * 0.5f, rx = pr - pc, lx = pc - pl;
         const float cy = (pd - pu) * 0.5f, dy1 = pd - pc, uy = pc - pu;
-        dx[i] = R & L ? cx : (R ? rx : (L ? lx : 0.0f));
-        dy[i] = D & U ? cy : (D ? dy1 : (U ? uy : 0.0f));
+        dx[i] = (R & L) ? cx : (R ? rx : (L ? lx : 0.0f));
+        dy[i] = (D & U) ? cy : (D ? dy1 : (U ? uy : 0.0f));
     }
 }
 

@@ -271,7 +271,8 @@ inline double log_of_float(float x) noexcept {
 /// Whether y is an odd whole number (every float of magnitude 2^24 or more is even).
 inline bool odd_integer(float y) noexcept {
     const float h = y * 0.5f;
-    return (std::fabs(y) < 0x1p24f) & (floor(y) == y) & (floor(h) != h);  // & not &&: no branches
+    const bool small = std::fabs(y) < 0x1p24f, whole = floor(y) == y, odd_half = floor(h) != h;
+    return small & whole & odd_half;  // & not &&: no branches
 }
 
 }  // namespace detail
@@ -295,15 +296,15 @@ inline float pow(float x, float y) noexcept {
     const double tc = t < -1000.0 ? -1000.0 : (t > 1000.0 ? 1000.0 : t);  // keeps NaN
     const double magnitude = detail::exp2_double(tc);
     const bool odd = detail::odd_integer(y);
-    const float v = static_cast<float>((x < 0.0f) & odd ? -magnitude : magnitude);
+    const float v = static_cast<float>(((x < 0.0f) & odd) ? -magnitude : magnitude);
     // Zero: the sign of x survives an odd y.
     const float zero_sign = odd ? x : 0.0f;
     const float at_zero = y < 0.0f ? std::copysign(FLT_MAX, zero_sign) : std::copysign(0.0f, zero_sign);
     float r = detail::saturate(v);
     r = ax == 0.0f ? at_zero : r;
-    r = (ax == 1.0f) & (std::fabs(y) > FLT_MAX) ? 1.0f : r;  // pow(+-1, +-Inf)
-    r = (x == 1.0f) | (y == 0.0f) ? 1.0f : r;
-    return (x < 0.0f) & (floor(y) != y) ? 0.0f : r;
+    r = ((ax == 1.0f) & (std::fabs(y) > FLT_MAX)) ? 1.0f : r;  // pow(+-1, +-Inf)
+    r = ((x == 1.0f) | (y == 0.0f)) ? 1.0f : r;
+    return ((x < 0.0f) & (floor(y) != y)) ? 0.0f : r;
 }
 
 /// Our own, as pow: e^x = 2^(x log2 e) in double, one rounding to float. Overflow saturates to

@@ -374,9 +374,18 @@ bool write_exr(const std::string& path, const Image& image, int threads, std::st
         return fail("cannot create it");
     }
     int part = 0;
-    const exr_attr_box2i_t display{{0, 0}, {full_w - 1, full_h - 1}};
-    const exr_attr_box2i_t data{{image.x, image.y}, {image.x + image.width - 1, image.y + image.height - 1}};
-    const exr_attr_v2f_t centre{0.0f, 0.0f};
+    exr_attr_box2i_t display{}, data{};
+    display.min.x = 0;
+    display.min.y = 0;
+    display.max.x = full_w - 1;
+    display.max.y = full_h - 1;
+    data.min.x = image.x;
+    data.min.y = image.y;
+    data.max.x = image.x + image.width - 1;
+    data.max.y = image.y + image.height - 1;
+    exr_attr_v2f_t centre{};
+    centre.x = 0.0f;
+    centre.y = 0.0f;
     if (exr_add_part(ctx, "", EXR_STORAGE_SCANLINE, &part) != EXR_ERR_SUCCESS ||
         exr_initialize_required_attr(ctx, part, &display, &data, 1.0f, &centre, 1.0f, EXR_LINEORDER_INCREASING_Y,
                                      EXR_COMPRESSION_ZIP) != EXR_ERR_SUCCESS)

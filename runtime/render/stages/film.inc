@@ -23,15 +23,16 @@ void composite(const uint8_t* mask, int lanes, const float* ci, const float* oi,
         const float c1 = col[l + kLanes] + (1.0f - o1) * behind[1][l];
         const float c2 = col[l + 2 * kLanes] + (1.0f - o2) * behind[2][l];
         const float a = (o0 + o1 + o2) / 3.0f;
-        const bool finite = (std::fabs(c0) <= FLT_MAX) & (std::fabs(c1) <= FLT_MAX) & (std::fabs(c2) <= FLT_MAX) &
-                            (std::fabs(a) <= FLT_MAX);
+        const bool f0 = std::fabs(c0) <= FLT_MAX, f1 = std::fabs(c1) <= FLT_MAX, f2 = std::fabs(c2) <= FLT_MAX,
+                   fa = std::fabs(a) <= FLT_MAX;
+        const bool finite = f0 & f1 & f2 & fa;
         // A non-finite sample is counted and reported, never carried into the image.
         out.rgb[0][l] = in ? (finite ? c0 : 0.0f) : behind[0][l];
         out.rgb[1][l] = in ? (finite ? c1 : 0.0f) : behind[1][l];
         out.rgb[2][l] = in ? (finite ? c2 : 0.0f) : behind[2][l];
-        out.alpha[l] = in & finite ? a : 0.0f;
+        out.alpha[l] = (in & finite) ? a : 0.0f;
         hit += in ? 1 : 0;
-        bad += in & !finite ? 1 : 0;
+        bad += (in & !finite) ? 1 : 0;
     }
     shaded += hit;
     nonfinite += bad;

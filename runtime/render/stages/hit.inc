@@ -46,8 +46,8 @@ void meet_sphere(const Vec3& o, const Rays& rays, uint8_t* shape, float (*po)[kL
             const float best = near0 ? r0 : near1 ? r1 : __builtin_inff();
             const float gt = (Scene::kGroundY - o.y) / d.y;
             const float gx = o.x + d.x * gt, gy = o.y + d.y * gt, gz = o.z + d.z * gt;
-            const bool ground = (d.y != 0.0f) & (gt > 0) & (gt < best) & (std::fabs(gx) <= Scene::kGroundHalf) &
-                                (std::fabs(gz) <= Scene::kGroundHalf);
+            const bool inside_x = std::fabs(gx) <= Scene::kGroundHalf, inside_z = std::fabs(gz) <= Scene::kGroundHalf;
+            const bool ground = (d.y != 0.0f) & (gt > 0) & (gt < best) & inside_x & inside_z;
             sphere = sphere & !ground & (near0 | near1);
             x = ground ? gx : x;
             y = ground ? gy : y;
