@@ -65,17 +65,14 @@ void meet_sphere(const Vec3& o, const Rays& rays, uint8_t* shape, float (*po)[kL
 // The sphere's parametrisation at the object-space points of the lanes whose shape is the sphere
 // (1): u = phi / 2pi from the longitude phi in [0, 2pi), v = (theta + pi/2) / pi from the latitude
 // theta, and cos and sin of both; zeros on the other lanes. The one place the hit stage calls
-// trigonometry: sin and cos are the library's own (rsl_math.h), which the lane loops vectorise.
+// trigonometry, all of it the library's own (rsl_math.h), which the lane loops vectorise.
 void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float* u, float* v, float* ct, float* st, float* cp,
                    float* sp) {
     // One function a loop, so that each vectorises.
     alignas(64) float theta[kLanes], phi[kLanes];
-    // The inverse functions are libm's: rsl::asin and rsl::atan(y, x) (which vectorise) move u and
-    // v by an ulp, enough to flip a bump's step on a pixel of the brickbump golden (14/255), so the
-    // switch waits for those goldens; it is these two lines.
-    for (int l = 0; l < n; ++l) theta[l] = std::asin(rsl::clamp(po[2][l], -1.0f, 1.0f));  // latitude, -pi/2 at v = 0
+    for (int l = 0; l < n; ++l) theta[l] = rsl::asin(rsl::clamp(po[2][l], -1.0f, 1.0f));  // latitude, -pi/2 at v = 0
     for (int l = 0; l < n; ++l) {
-        const float p = std::atan2(po[1][l], po[0][l]);
+        const float p = rsl::atan(po[1][l], po[0][l]);
         phi[l] = p < 0 ? p + 2 * kPi : p;
     }
     for (int l = 0; l < n; ++l) ct[l] = rsl::cos(theta[l]);
