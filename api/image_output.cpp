@@ -16,7 +16,7 @@ bool write_image(const std::string& path, const Image& image, std::string* error
     render::Image out;
     out.width = out.full_width = image.width;
     out.height = out.full_height = image.height;
-    out.rgb = image.rgb;
+    out.rgb.assign(image.rgb.begin(), image.rgb.end());
     if (!render::write_image(path, out, why)) {
         if (error) *error = why;
         return false;

@@ -656,7 +656,7 @@ bool ShadingSystem::render(const Shader& surface, const RenderSettings& settings
     }
     out.width = image.width;
     out.height = image.height;
-    out.rgb = std::move(image.rgb);
+    out.rgb.assign(image.rgb.begin(), image.rgb.end());  // another allocator's vector: a copy
     return true;
 }
 

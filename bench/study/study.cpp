@@ -157,6 +157,9 @@ struct Error {
 };
 
 /// RMSE and largest difference over every channel of every pixel (linear values).
+/// An image's colour as a plain vector (render::Image's uses an allocator that does not fill).
+std::vector<float> pixels(const render::Image& img) { return std::vector<float>(img.rgb.begin(), img.rgb.end()); }
+
 Error compare(const std::vector<float>& a, const std::vector<float>& b) {
     Error e;
     double sum = 0;
@@ -268,7 +271,7 @@ void grow(const Scene& scene, const Settings& s, const Config& base, Reference& 
         c.seed = reference_seed(ref.batches.size());
         render::Image img;
         ref.seconds += render_once(scene, c, true, img).wall;
-        ref.batches.push_back(std::move(img.rgb));
+        ref.batches.emplace_back(img.rgb.begin(), img.rgb.end());
     }
 }
 
@@ -408,9 +411,9 @@ public:
                 j.native_cpu.push_back(t.cpu);
                 j.native_surface.push_back(t.surface);
                 j.load.push_back(std::atof(load_average().c_str()));
-                if (j.vm_too) j.vm_native = std::max(j.vm_native, compare(img_vm.rgb, img_native.rgb).max);
-                if (round == 0 && j.study == "config") j.image = j.vm_too ? std::move(img_vm.rgb) : img_native.rgb;
-                if (j.feeds && round > 0) m_groups[static_cast<size_t>(j.group)].ref.batches.push_back(std::move(img_native.rgb));
+                if (j.vm_too) j.vm_native = std::max(j.vm_native, compare(pixels(img_vm), pixels(img_native)).max);
+                if (round == 0 && j.study == "config") j.image = pixels(j.vm_too ? img_vm : img_native);
+                if (j.feeds && round > 0) m_groups[static_cast<size_t>(j.group)].ref.batches.push_back(pixels(img_native));
                 if (round == 0) std::fprintf(stderr, "[%5.0f s] %s\n", seconds(), describe(j).c_str());
             }
             std::fprintf(stderr, "[%5.0f s] round %d of %d done (load average %s)\n", seconds(), round + 1, m_s.runs,
@@ -560,7 +563,7 @@ private:
                                        uses_noise(g.shader) ? std::string("_") + noise::variant_name(g.variant) : "");
         render::Image img;
         img.width = img.height = img.full_width = img.full_height = m_s.size;
-        img.rgb = full;
+        img.rgb.assign(full.begin(), full.end());
         std::string err;
         if (!render::write_image((fs::path(m_s.out) / "references" / name).string(), img, err))
             std::fprintf(stderr, "study: %s\n", err.c_str());

@@ -738,8 +738,23 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
             return false;
         }
     }
-    out.rgb.assign(static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * 3, 0.0f);
-    out.alpha.assign(static_cast<size_t>(out.width) * static_cast<size_t>(out.height), 0.0f);
+    // Not filled: write_tile writes every pixel of the window (the background where no sample
+    // landed), so the pages are first touched by the worker that writes them; a failed render
+    // zeroes them before it returns (whichever way it returns).
+    struct ZeroUnlessDone {
+        Image& img;
+        bool done = false;
+        ~ZeroUnlessDone() {
+            if (done) return;
+            std::fill(img.rgb.begin(), img.rgb.end(), 0.0f);
+            std::fill(img.alpha.begin(), img.alpha.end(), 0.0f);
+            std::fill(img.aov.begin(), img.aov.end(), 0.0f);
+        }
+    } unwritten{out};
+    out.rgb.clear();
+    out.alpha.clear();
+    out.rgb.resize(static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * 3);
+    out.alpha.resize(static_cast<size_t>(out.width) * static_cast<size_t>(out.height));
     // AOVs: output varying parameters, read from their registers after each grid.
     std::vector<Shared::Aov> aovs;
     out.aov_names.clear();
@@ -768,7 +783,8 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
             for (const char* c : {".x", ".y", ".z"}) out.aov_names.push_back(name + c);
     }
     const size_t naov = out.aov_names.size();
-    out.aov.assign(static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * naov, 0.0f);
+    out.aov.clear();
+    out.aov.resize(static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * naov);
     const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
     const float scale = view.tan_half;
     // With an imager, nothing is drawn behind the object: the imager sees Ci = 0, alpha = 0 there.
@@ -890,6 +906,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
         error = sh.first_error;
         return false;
     }
+    unwritten.done = true;
     return true;
 }
 

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -119,19 +120,43 @@ struct RenderStats {
     VmProfile profile;
 };
 
+/// An allocator that leaves new floats uninitialised on resize (value-initialisation is kept for
+/// resize(n, v) and assign): the renderer writes every pixel of its image, so zero-filling it first
+/// only costs a pass over memory and its page faults in the calling thread.
+template <class T>
+struct UninitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = UninitAllocator<U>;
+    };
+    UninitAllocator() noexcept = default;
+    template <class U>
+    UninitAllocator(const UninitAllocator<U>&) noexcept {}
+    template <class U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... A>
+    void construct(U* p, A&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<A>(args)...);
+    }
+};
+/// An image's channel values: a vector of floats whose resize(n) does not fill.
+using Pixels = std::vector<float, UninitAllocator<float>>;
+
 /// A linear RGB image, rows top to bottom: the pixels of a window at (x, y) of a full frame.
 struct Image {
     int width = 0, height = 0;          // the window's
     int x = 0, y = 0;                   // its origin in the full frame
     int full_width = 0, full_height = 0;
-    std::vector<float> rgb;
+    Pixels rgb;
     /// Coverage times opacity (the mean of Oi's components), filtered like the colour, one per
     /// pixel; after an imager, what it left in alpha. Image files carry the colour only.
-    std::vector<float> alpha;
+    Pixels alpha;
     /// Extra channels (RenderOptions::aovs): names ("coverage", or "N.x" "N.y" "N.z" for triples)
     /// and their values, aov_names.size() per pixel.
     std::vector<std::string> aov_names;
-    std::vector<float> aov;
+    Pixels aov;
 };
 
 /// One grid as a native C++ surface shader sees it: the globals in the VM's layout (varying,

@@ -32,7 +32,7 @@ render::Image image_of(int w, int h, const std::vector<float>& rgb) {
     render::Image img;
     img.width = img.full_width = w;
     img.height = img.full_height = h;
-    img.rgb = rgb;
+    img.rgb.assign(rgb.begin(), rgb.end());
     return img;
 }
 

@@ -225,7 +225,7 @@ TEST(Render, CropsAssembleIntoTheFullFrameBitForBit) {
         ASSERT_TRUE(render::render(brick, lights, opt, full, stats, err)) << err;
         // Three by two crops: ceil(75 * 0.3) = 23, ceil(75 * 0.7) = 53; ceil(61 * 0.45) = 28.
         const float xs[] = {0, 0.3f, 0.7f, 1}, ys[] = {0, 0.45f, 1};
-        std::vector<float> assembled(full.rgb.size(), -1.0f);
+        render::Pixels assembled(full.rgb.size(), -1.0f);
         int pixels = 0;
         for (int cy = 0; cy < 2; ++cy)
             for (int cx = 0; cx < 3; ++cx) {
@@ -248,6 +248,63 @@ TEST(Render, CropsAssembleIntoTheFullFrameBitForBit) {
         EXPECT_EQ(pixels, 75 * 61);  // the crops tile the frame exactly
         EXPECT_EQ(assembled, full.rgb);
     }
+}
+
+// The image's buffers are not zero-filled before the tiles write them (render::Pixels): every
+// pixel of the window must be written, so an image whose old buffers hold NaN comes out equal to a
+// fresh one, for both filters, the full frame and a crop whose edges fall inside tiles.
+TEST(Render, EveryPixelIsWrittenOverWhateverTheImageHeld) {
+    render::ShaderInstance brick = compile_file(kShaders + "brick.sl");
+    std::vector<render::ShaderInstance> lights{light("ambientlight", {{"intensity", {0.2f}}}),
+                                               light("distantlight", {{"from", {-1, 1.5f, -2}}, {"to", {0, 0, 0}}})};
+    const float nan = std::nanf("");
+    render::RenderOptions opt;
+    opt.width = 75;
+    opt.height = 61;
+    opt.spp = 4;
+    opt.jitter = true;
+    for (render::Filter filter : {render::Filter::Box, render::Filter::Gaussian})
+        for (bool crop : {false, true}) {
+            opt.filter = filter;
+            opt.crop[0] = crop ? 0.3f : 0.0f;
+            opt.crop[1] = crop ? 0.7f : 1.0f;
+            opt.crop[2] = crop ? 0.1f : 0.0f;
+            opt.crop[3] = crop ? 0.45f : 1.0f;
+            render::Image fresh, reused;
+            render::RenderStats stats;
+            std::string err;
+            ASSERT_TRUE(render::render(brick, lights, opt, fresh, stats, err)) << err;
+            // Larger than the frame, so resizing keeps the storage and its NaNs.
+            reused.rgb.assign(75 * 61 * 3 + 64, nan);
+            reused.alpha.assign(75 * 61 + 64, nan);
+            ASSERT_TRUE(render::render(brick, lights, opt, reused, stats, err)) << err;
+            ASSERT_EQ(reused.rgb.size(), static_cast<size_t>(fresh.width * fresh.height * 3));
+            EXPECT_EQ(reused.rgb, fresh.rgb) << "filter " << static_cast<int>(filter) << " crop " << crop;
+            EXPECT_EQ(reused.alpha, fresh.alpha) << "filter " << static_cast<int>(filter) << " crop " << crop;
+            for (float a : fresh.alpha) ASSERT_FALSE(std::isnan(a));
+        }
+}
+
+// A render that stops before its last tile leaves zeros where the tiles were not written, not
+// what the buffers held before.
+TEST(Render, ACancelledRenderLeavesZerosNotOldValues) {
+    render::ShaderInstance brick = compile_file(kShaders + "brick.sl");
+    std::vector<render::ShaderInstance> lights{light("ambientlight", {{"intensity", {1.0f}}})};
+    render::RenderOptions opt;
+    opt.width = opt.height = 64;
+    opt.threads = 1;
+    std::atomic<bool> cancel{true};
+    opt.cancel = &cancel;
+    render::Image img;
+    img.rgb.assign(64 * 64 * 3, std::nanf(""));
+    img.alpha.assign(64 * 64, std::nanf(""));
+    render::RenderStats stats;
+    std::string err;
+    EXPECT_FALSE(render::render(brick, lights, opt, img, stats, err));
+    EXPECT_EQ(err, "cancelled");
+    ASSERT_EQ(img.rgb.size(), 64u * 64u * 3u);
+    for (float v : img.rgb) ASSERT_EQ(v, 0.0f);
+    for (float v : img.alpha) ASSERT_EQ(v, 0.0f);
 }
 
 TEST(Render, AovsCarryOutputParametersFilteredLikeTheColour) {

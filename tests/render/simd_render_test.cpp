@@ -50,7 +50,7 @@ TEST(SimdRender, EveryShippedShaderGivesTheSameImageOnEveryTarget) {
             opt.width = opt.height = 40;
             opt.spp = 2;
             opt.object = object;
-            std::vector<float> reference;
+            render::Pixels reference;
             for (const std::string& target : targets) {
                 std::string error;
                 ASSERT_TRUE(simd::use_target(target, error)) << error;
