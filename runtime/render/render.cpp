@@ -10,10 +10,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <mutex>
 #include <thread>
 
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -28,6 +30,24 @@
 #include "runtime/vm.h"
 
 namespace mortar::render {
+
+void* allocate_pixels(std::size_t bytes) {
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    if (bytes >= kHuge) {
+        const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+        void* p = std::aligned_alloc(kHuge, rounded);
+        if (!p) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+        madvise(p, rounded, MADV_HUGEPAGE);  // advice: where refused, the pages stay small
+#endif
+        return p;
+    }
+    void* p = std::malloc(bytes > 0 ? bytes : 1);
+    if (!p) throw std::bad_alloc();
+    return p;
+}
+
+void free_pixels(void* p) noexcept { std::free(p); }
 
 namespace {
 

@@ -4,7 +4,9 @@
 
 #include <atomic>
 #include <functional>
+#include <cstddef>
 #include <memory>
+#include <new>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -123,6 +125,10 @@ struct RenderStats {
 /// An allocator that leaves new floats uninitialised on resize (value-initialisation is kept for
 /// resize(n, v) and assign): the renderer writes every pixel of its image, so zero-filling it first
 /// only costs a pass over memory and its page faults in the calling thread.
+/// Large blocks (from 2 MB) are aligned to 2 MB and offered to the kernel's transparent huge pages,
+/// so that the tiles' first writes fault in a few large pages rather than thousands of small ones.
+void* allocate_pixels(std::size_t bytes);
+void free_pixels(void* p) noexcept;
 template <class T>
 struct UninitAllocator : std::allocator<T> {
     template <class U>
@@ -132,6 +138,11 @@ struct UninitAllocator : std::allocator<T> {
     UninitAllocator() noexcept = default;
     template <class U>
     UninitAllocator(const UninitAllocator<U>&) noexcept {}
+    T* allocate(std::size_t n) {
+        if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
+        return static_cast<T*>(allocate_pixels(n * sizeof(T)));
+    }
+    void deallocate(T* p, std::size_t) noexcept { free_pixels(p); }
     template <class U>
     void construct(U* p) noexcept {
         ::new (static_cast<void*>(p)) U;
