@@ -14,6 +14,7 @@
 
 #include <fmt/format.h>
 
+#include "bench/bench_util.h"
 #include "bench/native_shaders.h"
 #include "compiler/frontend.h"
 #include "runtime/render/image_io.h"
@@ -33,17 +34,7 @@ bc::Program compile(const std::string& path, bool bandlimit) {
     return p;
 }
 
-std::vector<std::string> split(const std::string& s) {
-    std::vector<std::string> out;
-    size_t at = 0;
-    while (at <= s.size()) {
-        size_t comma = s.find(',', at);
-        if (comma == std::string::npos) comma = s.size();
-        if (comma > at) out.push_back(s.substr(at, comma - at));
-        at = comma + 1;
-    }
-    return out;
-}
+using mortar::bench::split;
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());

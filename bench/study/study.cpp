@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "bench/bench_util.h"
 #include "bench/native_shaders.h"
 #include "compiler/frontend.h"
 #include "runtime/render/image_io.h"
@@ -595,17 +596,7 @@ private:
     bool m_unconverged = false;
 };
 
-std::vector<std::string> split(const std::string& s) {
-    std::vector<std::string> out;
-    size_t at = 0;
-    while (at <= s.size()) {
-        size_t comma = s.find(',', at);
-        if (comma == std::string::npos) comma = s.size();
-        if (comma > at) out.push_back(s.substr(at, comma - at));
-        at = comma + 1;
-    }
-    return out;
-}
+using mortar::bench::split;
 
 int usage() {
     std::fputs("usage: bench_study [--smoke] [--out DIR] [--runs N] [--threads N] [--shaders a,b,...]\n"
