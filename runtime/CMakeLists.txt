@@ -37,7 +37,7 @@ find_package(PNG REQUIRED)
 find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET GLOBAL libdeflate)
-add_library(mortar_image STATIC render/image_io.cpp render/cube_map.cpp)
+add_library(mortar_image STATIC render/image_io.cpp render/fast_deflate.cpp render/cube_map.cpp)
 target_link_libraries(mortar_image PUBLIC mortar_render
                       PRIVATE PNG::PNG OpenEXR::OpenEXRCore PkgConfig::LIBDEFLATE ${CMAKE_DL_LIBS})
 # Where the plugin is from the programs' folder, in the install (and in the build tree: bin/, lib/).
