@@ -93,8 +93,10 @@ gtest_discover_tests(golden_tests DISCOVERY_TIMEOUT 60)
 
 # The image writers (PNG, OpenEXR, and the plugin's formats), read back with OpenImageIO.
 find_package(OpenEXR 3 REQUIRED CONFIG)
-add_executable(image_io_tests render/image_io_test.cpp)
-target_link_libraries(image_io_tests PRIVATE mortar_image OpenImageIO::OpenImageIO OpenEXR::OpenEXRCore GTest::gtest GTest::gtest_main)
+add_executable(image_io_tests render/image_io_test.cpp render/fast_deflate_test.cpp)
+find_package(ZLIB REQUIRED)  # the fast deflate's streams are checked with zlib's inflate
+target_link_libraries(image_io_tests PRIVATE mortar_image OpenImageIO::OpenImageIO OpenEXR::OpenEXRCore ZLIB::ZLIB
+                      PkgConfig::LIBDEFLATE GTest::gtest GTest::gtest_main)
 target_include_directories(image_io_tests PRIVATE ${PROJECT_SOURCE_DIR})
 gtest_discover_tests(image_io_tests DISCOVERY_TIMEOUT 60)
 

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <random>
 #include <set>
 
@@ -350,6 +352,136 @@ TEST(ImageIo, AOneLineExrAndAOnePixelExr) {
         ASSERT_EQ(r.pixels.size(), img.rgb.size());
         for (size_t k = 0; k < img.rgb.size(); ++k) ASSERT_EQ(r.pixels[k], img.rgb[k]) << w << "x" << h << " " << k;
     }
+}
+
+// Every channel of a one-part scanline file through OpenEXR's own decoder (its core library's
+// decoding pipeline, chunk by chunk), as the floats' bits by channel name; empty if it fails.
+std::map<std::string, std::vector<uint32_t>> exr_decode(const std::string& path) {
+    std::map<std::string, std::vector<uint32_t>> out;
+    exr_context_t ctx = nullptr;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    if (exr_start_read(&ctx, path.c_str(), &init) != EXR_ERR_SUCCESS) {
+        ADD_FAILURE() << "OpenEXR cannot open " << path;
+        return out;
+    }
+    exr_attr_box2i_t data{};
+    int lines = 0, count = 0;
+    const exr_attr_chlist_t* channels = nullptr;
+    EXPECT_EQ(exr_get_data_window(ctx, 0, &data), EXR_ERR_SUCCESS);
+    EXPECT_EQ(exr_get_scanlines_per_chunk(ctx, 0, &lines), EXR_ERR_SUCCESS);
+    EXPECT_EQ(exr_get_chunk_count(ctx, 0, &count), EXR_ERR_SUCCESS);
+    EXPECT_EQ(exr_get_channels(ctx, 0, &channels), EXR_ERR_SUCCESS);
+    const int w = data.max.x - data.min.x + 1, h = data.max.y - data.min.y + 1;
+    for (int c = 0; c < channels->num_channels; ++c)
+        out[channels->entries[c].name.str].assign(static_cast<size_t>(w) * static_cast<size_t>(h), 0);
+    exr_decode_pipeline_t decoder = EXR_DECODE_PIPELINE_INITIALIZER;
+    bool ok = true;
+    for (int k = 0; k < count && ok; ++k) {
+        exr_chunk_info_t info{};
+        ok = exr_read_scanline_chunk_info(ctx, 0, data.min.y + k * lines, &info) == EXR_ERR_SUCCESS;
+        if (!ok) break;
+        ok = (k == 0 ? exr_decoding_initialize(ctx, 0, &info, &decoder) : exr_decoding_update(ctx, 0, &info, &decoder)) ==
+             EXR_ERR_SUCCESS;
+        if (!ok) break;
+        const size_t first = static_cast<size_t>(info.start_y - data.min.y) * static_cast<size_t>(w);
+        for (int c = 0; c < decoder.channel_count; ++c) {
+            exr_coding_channel_info_t& ch = decoder.channels[c];
+            ch.decode_to_ptr = reinterpret_cast<uint8_t*>(out[ch.channel_name].data() + first);
+            ch.user_pixel_stride = 4;
+            ch.user_line_stride = 4 * w;
+            ch.user_bytes_per_element = 4;
+            ch.user_data_type = EXR_PIXEL_FLOAT;
+        }
+        if (k == 0) ok = exr_decoding_choose_default_routines(ctx, 0, &decoder) == EXR_ERR_SUCCESS;
+        ok = ok && exr_decoding_run(ctx, 0, &decoder) == EXR_ERR_SUCCESS;
+    }
+    EXPECT_TRUE(ok) << "OpenEXR cannot decode " << path;
+    exr_decoding_destroy(ctx, &decoder);
+    exr_finish(&ctx);
+    if (!ok) out.clear();
+    return out;
+}
+
+TEST(ImageIo, EveryKindOfExrReadsBackTheSameThroughOpenImageIoAndOpenExr) {
+    // Images that stress the chunks' compression: one colour (runs), random bits (nothing to
+    // gain: stored), NaNs and infinities in a ramp, a line and a pixel, lines whose halves are too
+    // long for a run a line back (32 KB), a crop with extra channels; 1, 2, 3 and 16 threads.
+    struct Case {
+        std::string name;
+        render::Image image;
+    };
+    std::vector<Case> cases;
+    std::mt19937 rng(21);
+    auto fill = [&](int w, int h, int naov, auto&& value) {
+        render::Image img;
+        img.width = img.full_width = w;
+        img.height = img.full_height = h;
+        for (int a = 0; a < naov; ++a) img.aov_names.push_back(fmt::format("aov{}", a));
+        for (int k = 0; k < w * h * 3; ++k) img.rgb.push_back(value(k));
+        for (int k = 0; k < w * h * naov; ++k) img.aov.push_back(value(k + 7));
+        return img;
+    };
+    cases.push_back({"constant", fill(1000, 40, 1, [](int k) { return k % 3 == 0 ? 0.18f : k % 3 == 1 ? 0.5f : 2.0f; })});
+    std::fill(cases.back().image.aov.begin(), cases.back().image.aov.end(), -1.0f);
+    cases.push_back({"random bits", fill(333, 50, 2, [&](int) { return std::bit_cast<float>(static_cast<uint32_t>(rng())); })});
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    cases.push_back({"nan and inf", fill(257, 35, 0, [&](int k) {
+                         const float specials[] = {nan, -nan, inf, -inf, std::bit_cast<float>(0x7F800001u), -0.0f, 1e-45f};
+                         return k % 5 == 0 ? specials[static_cast<size_t>(k / 5) % 7] : static_cast<float>(k % 640) / 64.0f;
+                     })});
+    cases.push_back({"one line", fill(4096, 1, 0, [](int k) { return static_cast<float>(k / 3) / 4096.0f; })});
+    cases.push_back({"one pixel", fill(1, 1, 3, [](int k) { return static_cast<float>(k) - 3.5f; })});
+    cases.push_back({"wide lines", fill(2800, 20, 3, [](int k) { return std::floor(static_cast<float>(k) / 512.0f); })});
+    render::Image crop = ramp(150, 90);
+    crop.x = 10;
+    crop.y = 21;
+    crop.full_width = 200;
+    crop.full_height = 140;
+    crop.aov_names = {"Z"};
+    for (int k = 0; k < 150 * 90; ++k) crop.aov.push_back(k < 4000 ? 1.0f : static_cast<float>(k % 97));
+    cases.push_back({"crop", crop});
+
+    TempDir dir;
+    for (const Case& c : cases)
+        for (int threads : {1, 2, 3, 16}) {
+            SCOPED_TRACE(fmt::format("{}, {} threads", c.name, threads));
+            const render::Image& img = c.image;
+            std::string path = dir.file("image.exr"), error;
+            ASSERT_TRUE(render::write_image(path, img, error, threads)) << error;
+            const size_t pixels = static_cast<size_t>(img.width) * static_cast<size_t>(img.height);
+            const size_t naov = img.aov_names.size();
+            // What each channel must hold, as bits.
+            std::map<std::string, std::vector<uint32_t>> want;
+            const char* rgb[3] = {"R", "G", "B"};
+            for (size_t p = 0; p < pixels; ++p) {
+                for (size_t k = 0; k < 3; ++k) want[rgb[k]].push_back(std::bit_cast<uint32_t>(img.rgb[p * 3 + k]));
+                for (size_t a = 0; a < naov; ++a)
+                    want[img.aov_names[a]].push_back(std::bit_cast<uint32_t>(img.aov[p * naov + a]));
+            }
+            EXPECT_TRUE(exr_decode(path) == want) << "OpenEXR's decoder read other bits";
+            Read r = read_back(path, false);
+            ASSERT_EQ(static_cast<size_t>(r.spec.nchannels), 3 + naov);
+            EXPECT_EQ(r.spec.x, img.x);
+            EXPECT_EQ(r.spec.y, img.y);
+            EXPECT_EQ(r.spec.full_width, img.full_width);
+            size_t wrong = 0;
+            for (int ch = 0; ch < r.spec.nchannels; ++ch) {
+                const std::vector<uint32_t>& bits = want[r.spec.channelnames[static_cast<size_t>(ch)]];
+                ASSERT_EQ(bits.size(), pixels) << r.spec.channelnames[static_cast<size_t>(ch)];
+                for (size_t p = 0; p < pixels; ++p)
+                    wrong += std::bit_cast<uint32_t>(r.pixels[p * static_cast<size_t>(r.spec.nchannels) + static_cast<size_t>(ch)]) != bits[p];
+            }
+            EXPECT_EQ(wrong, 0u) << "OpenImageIO read other bits";
+            if (c.name == "constant") {
+                // Runs: each 16-line chunk of 4 channels (256 KB) in under 1 KB.
+                ExrChunks chunks = exr_chunks(path);
+                for (const auto& [stored, unpacked] : chunks.sizes) EXPECT_LT(stored * 250, unpacked);
+            }
+            if (c.name == "random bits") {
+                ExrChunks chunks = exr_chunks(path);
+                for (const auto& [stored, unpacked] : chunks.sizes) EXPECT_EQ(stored, unpacked);
+            }
+        }
 }
 
 TEST(ImageIo, TiffJpegAndHdrGoThroughOpenImageIo) {
