@@ -54,7 +54,7 @@ fi
 
 if [ "$what" != --asan ]; then
     start=$SECONDS
-    targets=(frontend_fuzz slo_fuzz param_fuzz)
+    targets=(frontend_fuzz slo_fuzz param_fuzz deflate_fuzz)
     configure build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DMORTAR_FUZZ=ON
     compile build-fuzz "${targets[@]}"
     echo "fuzz: build $((SECONDS - start)) s"
@@ -76,6 +76,10 @@ if [ "$what" != --asan ]; then
         param_fuzz)
             cp tests/fuzz/corpus/param_fuzz/* "$corpus"
             options+=(-max_len=256)
+            ;;
+        deflate_fuzz)
+            cp tests/fuzz/corpus/deflate_fuzz/* "$corpus"
+            options+=(-max_len=100000)  # past deflate's 32 KB window and 64 KB
             ;;
         esac
         log=$work/$target.log

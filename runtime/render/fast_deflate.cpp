@@ -23,7 +23,6 @@ constexpr int kMaxCodeLengthBits = 7;  // longest code of the code-length alphab
 constexpr uint32_t kMinMatch = 4;      // shorter runs cost about what their literals do
 constexpr uint32_t kMaxMatch = 258;
 constexpr size_t kMaxDistance = 32768;
-constexpr size_t kMaxDistances = FastDeflate::kMaxDistances;
 
 // Length symbols 257..285: the shortest length each stands for and its extra bits (RFC 1951 3.2.5).
 constexpr std::array<uint16_t, 29> kLengthBase{3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,

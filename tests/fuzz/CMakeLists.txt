@@ -32,3 +32,10 @@ foreach(source ${slo_seed_sources})
 endforeach()
 add_custom_target(slo_fuzz_seeds DEPENDS ${slo_seeds})
 add_dependencies(slo_fuzz slo_fuzz_seeds)
+
+# FastDeflate's streams against zlib's inflate; seeds in corpus/deflate_fuzz/.
+find_package(ZLIB REQUIRED)
+add_executable(deflate_fuzz deflate_fuzz.cpp)
+target_link_libraries(deflate_fuzz PRIVATE mortar_image ZLIB::ZLIB)
+target_include_directories(deflate_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_options(deflate_fuzz PRIVATE -fsanitize=fuzzer)
