@@ -7,6 +7,7 @@
 #include <array>
 #include <bit>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
@@ -244,7 +245,8 @@ struct BitWriter {
 
 size_t FastDeflate::zlib_compress(const unsigned char* in, size_t n, std::span<const size_t> distances, size_t limit,
                                   std::vector<unsigned char>& out) {
-    // The distances looked at, each once, and where a run at each may first start.
+    if (n >= UINT32_MAX) return 0;  // the counts are 32-bit (an image chunk is far smaller)
+    // The distances looked at, each once.
     std::array<size_t, kMaxDistances> dist{};
     std::array<DistanceCode, kMaxDistances> dcode{};
     size_t nd = 0;
