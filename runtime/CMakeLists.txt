@@ -33,7 +33,8 @@ target_link_libraries(mortar_render PUBLIC Threads::Threads)
 # load in milliseconds; everything that needs OpenImageIO (texture maps, other formats) is in the
 # plugin below, which image_io opens with dlopen only when it is needed.
 find_package(PNG REQUIRED)
-# OpenEXR's core (C) library lays out the file; libdeflate compresses its chunks.
+# OpenEXR's core (C) library lays out the file; fast_deflate.cpp compresses its chunks (with
+# libdeflate's Adler-32).
 find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET GLOBAL libdeflate)

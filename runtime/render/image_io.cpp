@@ -278,8 +278,8 @@ bool write_png_file(const std::string& path, const Image& image, std::string& er
 // The file is laid out by OpenEXR's core library (header, chunk table, chunks in order); the chunks
 // are packed and compressed here, on `threads` workers, with FastDeflate (fast_deflate.h) instead of
 // a general deflate: after OpenEXR's predictor most bytes of rendered floats are noise that an LZ
-// search finds nothing in, so Huffman codes per chunk and runs at two distances keep nearly all of
-// the ratio at a fifth of libdeflate level 1's time (measured at 4096x4096, one thread's CPU time:
+// search finds little in, so Huffman codes per chunk and runs at two distances keep most of the
+// ratio at a fifth of libdeflate level 1's time (measured at 4096x4096, one thread's CPU time:
 // marble 0.225 s against 1.11 s, 104.9 MB against 99.8; the brick 97.0 MB against 73.6).
 
 constexpr int kExrLinesPerChunk = 16;  // what ZIP compression means in OpenEXR (ZIPS is 1 line)
