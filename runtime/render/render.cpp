@@ -58,26 +58,19 @@ using stage::View;
 constexpr int N = kGridSize;
 
 
-// leaves out the time other work on a shared machine takes the core away.
+// The shaders' times are taken per grid on the steady clock (a vDSO read, about 30 ns), not on
+// the thread's CPU clock, which is a system call (1.4 to 3 us in this virtual machine, twice a
+// grid: more than the renderer's own work on a grid of the flat shader). Each worker reads its CPU
+// clock once at its start and once at its end, and scales its wall times by its share of the CPU,
+// so time the machine gave to other work is still left out, spread evenly over the grids.
 std::chrono::nanoseconds thread_cpu_time() {
     timespec ts{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return std::chrono::seconds(ts.tv_sec) + std::chrono::nanoseconds(ts.tv_nsec);
 }
 
-// What one thread_cpu_time() costs in CPU time (a system call: about 3 us in a VM): the median
-// step between consecutive reads. An interval timed with two reads holds half of each, and so
-// does the light time taken out of the surface's, so each leaves one read's cost behind.
-std::chrono::nanoseconds cpu_read_cost() {
-    std::array<std::chrono::nanoseconds, 15> steps;
-    std::chrono::nanoseconds last = thread_cpu_time();
-    for (auto& step : steps) {
-        std::chrono::nanoseconds now = thread_cpu_time();
-        step = now - last;
-        last = now;
-    }
-    std::nth_element(steps.begin(), steps.begin() + 7, steps.end());
-    return steps[7];
+std::chrono::nanoseconds wall_time() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch());
 }
 
 // The maps the shaders see: the host's files, plus the skybox as "raytrace". A file is looked up
@@ -361,7 +354,6 @@ struct Shared {
     float cell_x = 0, cell_y = 0;
     Vec3 ray_dx, ray_dy;
     Image& out;
-    std::chrono::nanoseconds read_cost{};
 
     std::atomic<int> next{0};
     std::atomic<bool> failed{false};
@@ -417,7 +409,10 @@ struct Worker {
     // The grid being shaded (what the light stage needs when the surface asks for light).
     int tw = 0, th = 0, lanes = 0;
     uint32_t seed = 0;
-    std::chrono::nanoseconds light_time{};
+    // The shaders' wall times on this thread (scaled to CPU time by add_times), and the clocks
+    // at the worker's start.
+    std::chrono::nanoseconds light_time{}, surface_wall{}, displacement_wall{}, atmosphere_wall{};
+    std::chrono::nanoseconds cpu_start = thread_cpu_time(), wall_start = wall_time();
 
     Worker(Shared& s)
         : sh(s), o(s.o), surface_services(s.view, false, s.o.object != Object::Plane),
@@ -428,7 +423,20 @@ struct Worker {
     bool shade(int sample, int x0, int y0);
     std::string run_lights();
     void report(Vm& vm, int sample, int x0, int y0);
+    void add_times();
 };
+
+// The shaders' wall times, scaled by the share of the worker's life it had the CPU, into the
+// render's CPU times.
+void Worker::add_times() {
+    const double wall = static_cast<double>((wall_time() - wall_start).count());
+    const double cpu = static_cast<double>((thread_cpu_time() - cpu_start).count());
+    const double share = wall > 0 ? std::clamp(cpu / wall, 0.0, 1.0) : 1.0;
+    const auto scaled = [&](std::chrono::nanoseconds t) { return static_cast<int64_t>(static_cast<double>(t.count()) * share); };
+    sh.surface_ns += scaled(surface_wall);
+    sh.displacement_ns += scaled(displacement_wall);
+    sh.atmosphere_ns += scaled(atmosphere_wall);
+}
 
 bool Worker::init() {
     std::string err;
@@ -494,9 +502,9 @@ bool Worker::init() {
     }
     // Lights run for a grid only if the surface asks for light; their time is not the surface's.
     surface_services.m_light_runner = [this]() -> std::string {
-        auto lights_start = thread_cpu_time();
+        auto lights_start = wall_time();
         std::string lights_error = run_lights();
-        light_time += thread_cpu_time() - lights_start + sh.read_cost;
+        light_time += wall_time() - lights_start;
         return lights_error;
     };
     return true;
@@ -569,9 +577,9 @@ bool Worker::shade(int sample, int x0, int y0) {
     if (displacement) {
         Vm& dv = *displacement;
         bind_globals(displacement_slots, hits, lanes);
-        auto start = thread_cpu_time();
+        auto start = wall_time();
         if (!dv.run(tw, th, err, hits.mask, seed)) return sh.fail(err);
-        sh.displacement_ns += (thread_cpu_time() - start).count();
+        displacement_wall += wall_time() - start;
         // What the displacement left in P and N is the surface's P and N.
         for (int c = 0; c < 3; ++c)
             for (int l = 0; l < lanes; ++l) {
@@ -585,7 +593,7 @@ bool Worker::shade(int sample, int x0, int y0) {
     // Time in the surface shader, less the light shaders it runs (the same VMs whether the
     // surface is a VM or native): what a VM/native ratio compares.
     light_time = {};
-    auto surface_start = thread_cpu_time();
+    auto surface_start = wall_time();
     if (surface) {
         if (!surface->run(tw, th, err, hits.mask, seed)) return sh.fail(err);
         sh.instructions += surface->executed();
@@ -612,14 +620,14 @@ bool Worker::shade(int sample, int x0, int y0) {
         g.services = &surface_services;
         (*sh.native)(g);
     }
-    sh.surface_ns += std::max<int64_t>((thread_cpu_time() - surface_start - light_time - sh.read_cost).count(), 0);
+    surface_wall += std::max(wall_time() - surface_start - light_time, std::chrono::nanoseconds{0});
     if (!surface_services.m_light_error.empty()) return sh.fail(surface_services.m_light_error);
     if (atmosphere) {
         // The atmosphere along the eye ray, after the surface (P, I, E as the surface's).
         bind_globals(atmosphere_slots, hits, lanes);
-        auto atmosphere_start = thread_cpu_time();
+        auto atmosphere_start = wall_time();
         bool ran = atmosphere->run(tw, th, hits.mask, surface_slots.Ci, surface_slots.Oi, seed, err);
-        sh.atmosphere_ns += (thread_cpu_time() - atmosphere_start).count();
+        atmosphere_wall += wall_time() - atmosphere_start;
         if (!ran || !(err = surface_services.m_light_error).empty()) return sh.fail(err);
     }
     ++sh.grids;
@@ -860,7 +868,6 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     sh.cell_y = cell_y;
     sh.ray_dx = ray_dx;
     sh.ray_dy = ray_dy;
-    sh.read_cost = cpu_read_cost();
     auto t0 = std::chrono::steady_clock::now();
     auto work = [&sh]() {
         auto w = std::make_unique<Worker>(sh);
@@ -875,6 +882,11 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
                 into.merge(vm->profile());
             }
         } join_profile{w->surface, sh.profile, sh.mutex};
+        // Its shaders' times join the render's likewise.
+        struct JoinTimes {
+            Worker& w;
+            ~JoinTimes() { w.add_times(); }
+        } join_times{*w};
         if (!w->init()) return;
         while (true) {
             int job = sh.next++;
