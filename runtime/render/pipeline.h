@@ -66,6 +66,10 @@ struct Hits {
     /// and cx, cy (the stratum's centre from the sample, in cells).
     float foot[6][kLanes];
     float du[kLanes], dv[kLanes];  // the lengths of (ux, uy) and (vx, vy)
+    /// Set by a grid that met nothing: mask, P, N, Ng, dPdu, dPdv, u, v are zero over the first
+    /// zeroed_lanes lanes, so the next empty grid need not write them again.
+    bool zeroed = false;
+    int zeroed_lanes = 0;
 };
 
 /// hit: every ray against the object: the mask, P, N = Ng, u, v, dPdu and dPdv.

@@ -75,30 +75,43 @@ void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float
         const float p = rsl::atan(po[1][l], po[0][l]);
         phi[l] = p < 0 ? p + 2 * kPi : p;
     }
-    for (int l = 0; l < n; ++l) ct[l] = rsl::cos(theta[l]);
-    for (int l = 0; l < n; ++l) st[l] = rsl::sin(theta[l]);
-    for (int l = 0; l < n; ++l) cp[l] = rsl::cos(phi[l]);
-    for (int l = 0; l < n; ++l) sp[l] = rsl::sin(phi[l]);
     for (int l = 0; l < n; ++l) {
         const bool round = shape[l] == 1;
         u[l] = round ? phi[l] / (2 * kPi) : 0.0f;
         v[l] = round ? (theta[l] + kPi / 2) / kPi : 0.0f;
-        ct[l] = round ? ct[l] : 0.0f;
-        st[l] = round ? st[l] : 0.0f;
-        cp[l] = round ? cp[l] : 0.0f;
-        sp[l] = round ? sp[l] : 0.0f;
+    }
+    for (int l = 0; l < n; ++l) {
+        float s, c;
+        lane::sin_cos(theta[l], s, c);
+        const bool round = shape[l] == 1;
+        st[l] = round ? s : 0.0f;
+        ct[l] = round ? c : 0.0f;
+    }
+    for (int l = 0; l < n; ++l) {
+        float s, c;
+        lane::sin_cos(phi[l], s, c);
+        const bool round = shape[l] == 1;
+        sp[l] = round ? s : 0.0f;
+        cp[l] = round ? c : 0.0f;
     }
 }
 
 // The hits' globals from where the rays met the shapes: on the square (kSquare) or on the sphere
 // and the ground.
 template <bool kSquareOnly>
-void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po)[kLanes], Hits& out) {
+void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po)[kLanes], bool round_lanes, Hits& out) {
     constexpr bool square = kSquareOnly;
     // The sphere's parametrisation: u from the longitude, v from the latitude, and the sines and
-    // cosines of both that dPdu and dPdv need.
+    // cosines of both that dPdu and dPdv need (zeros, as sphere_angles leaves off the sphere, when
+    // no lane is on it: a grid of the ground alone).
     alignas(64) float su[kLanes], sv[kLanes], ct[kLanes], st[kLanes], cp[kLanes], sp[kLanes];
-    if constexpr (!square) sphere_angles(n, shape, po, su, sv, ct, st, cp, sp);
+    if constexpr (!square) {
+        if (round_lanes) {
+            sphere_angles(n, shape, po, su, sv, ct, st, cp, sp);
+        } else {
+            for (float* a : {su, sv, ct, st, cp, sp}) std::fill_n(a, n, 0.0f);
+        }
+    }
     // What the flat shapes have the same over the grid: their tangents and normal, in camera space.
     const float g = Scene::kGroundHalf;
     const Mat4& cfo = view.camera_from_object;
@@ -200,18 +213,50 @@ void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po
         out.v[l] = in ? out.v[l] : 0.0f;
     }
     out.any = hits > 0;
+    out.zeroed = false;
+}
+
+// A grid that meets nothing: mask 0 and zeros, written only when the grid before left something
+// else (so a run of empty grids beside the object costs one clearing).
+void clear_hits(int n, Hits& out) {
+    out.any = false;
+    if (out.zeroed && out.zeroed_lanes >= n) return;
+    std::fill_n(out.mask, n, uint8_t{0});
+    for (float (*a)[kLanes] : {out.P, out.N, out.Ng, out.dPdu, out.dPdv})
+        for (int c = 0; c < 3; ++c) std::fill_n(a[c], n, 0.0f);
+    std::fill_n(out.u, n, 0.0f);
+    std::fill_n(out.v, n, 0.0f);
+    out.zeroed = true;
+    out.zeroed_lanes = n;
+}
+
+// How many lanes met anything, and how many the sphere.
+void count_shapes(int n, const uint8_t* shape, int& met, int& round) {
+    int m = 0, r = 0;
+    for (int l = 0; l < n; ++l) {
+        m += shape[l] != kMiss ? 1 : 0;
+        r += shape[l] == kSphere ? 1 : 0;
+    }
+    met = m;
+    round = r;
 }
 
 void hit(const View& view, Object object, const Rays& rays, Hits& out) {
     alignas(64) uint8_t shape[kLanes];
     alignas(64) float po[3][kLanes];
+    const int n = rays.lanes;
+    int met = 0, round = 0;
     if (object == Object::Plane) {
         meet_square(view.pos, rays, shape, po);
-        hit_globals<true>(view, rays.lanes, shape, po, out);
+        count_shapes(n, shape, met, round);
+        if (met == 0) return clear_hits(n, out);
+        hit_globals<true>(view, n, shape, po, false, out);
     } else {
         if (object == Object::SpherePlane) meet_sphere<true>(view.pos, rays, shape, po);
         else meet_sphere<false>(view.pos, rays, shape, po);
-        hit_globals<false>(view, rays.lanes, shape, po, out);
+        count_shapes(n, shape, met, round);
+        if (met == 0) return clear_hits(n, out);
+        hit_globals<false>(view, n, shape, po, round > 0, out);
     }
 }
 
