@@ -107,6 +107,24 @@ void write_tile(const Film& film, Filter filter, int spp, const Vec3& background
     const size_t naov = film.naov;
     const int x0 = std::max(film.cx0, out.x), x1 = std::min(film.cx0 + film.cw, out.x + out.width);
     const int y0 = std::max(film.cy0, out.y), y1 = std::min(film.cy0 + film.ch, out.y + out.height);
+    if (!gaussian && naov == 0) {
+        // The box without AOVs, row by row in loops the compiler vectorises (the same products).
+        const int w = x1 - x0;
+        for (int py = y0; py < y1; ++py) {
+            const size_t q = static_cast<size_t>((py - film.cy0) * film.cw + (x0 - film.cx0));
+            const size_t pixel = static_cast<size_t>(py - out.y) * static_cast<size_t>(out.width) + static_cast<size_t>(x0 - out.x);
+            const float *r = film.r.data() + q, *g = film.g.data() + q, *b = film.b.data() + q, *a = film.alpha.data() + q;
+            float* rgb = out.rgb.data() + 3 * pixel;
+            float* alpha = out.alpha.data() + pixel;
+            for (int i = 0; i < w; ++i) {
+                rgb[3 * i] = r[i] * inv;
+                rgb[3 * i + 1] = g[i] * inv;
+                rgb[3 * i + 2] = b[i] * inv;
+            }
+            for (int i = 0; i < w; ++i) alpha[i] = a[i] * inv;
+        }
+        return;
+    }
     for (int py = y0; py < y1; ++py)
         for (int px = x0; px < x1; ++px) {
             const size_t q = static_cast<size_t>((py - film.cy0) * film.cw + (px - film.cx0));
