@@ -62,11 +62,27 @@ constexpr int N = kGridSize;
 // the thread's CPU clock, which is a system call (1.4 to 3 us in this virtual machine, twice a
 // grid: more than the renderer's own work on a grid of the flat shader). Each worker reads its CPU
 // clock once at its start and once at its end, and scales its wall times by its share of the CPU,
-// so time the machine gave to other work is still left out, spread evenly over the grids.
+// so time the machine gave to other work is still left out, spread evenly over the grids. With
+// --profile the grids are timed on the CPU clock, as the VM's profile is (Worker::shader_clock).
 std::chrono::nanoseconds thread_cpu_time() {
     timespec ts{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return std::chrono::seconds(ts.tv_sec) + std::chrono::nanoseconds(ts.tv_nsec);
+}
+
+// What one thread_cpu_time() costs in CPU time: the median step between consecutive reads. An
+// interval timed with two reads holds half of each, and so does the light time taken out of the
+// surface's, so each leaves one read's cost behind (taken off when the grids are timed so).
+std::chrono::nanoseconds cpu_read_cost() {
+    std::array<std::chrono::nanoseconds, 15> steps;
+    std::chrono::nanoseconds last = thread_cpu_time();
+    for (auto& step : steps) {
+        std::chrono::nanoseconds now = thread_cpu_time();
+        step = now - last;
+        last = now;
+    }
+    std::nth_element(steps.begin(), steps.begin() + 7, steps.end());
+    return steps[7];
 }
 
 std::chrono::nanoseconds wall_time() {
@@ -413,10 +429,18 @@ struct Worker {
     // at the worker's start.
     std::chrono::nanoseconds light_time{}, surface_wall{}, displacement_wall{}, atmosphere_wall{};
     std::chrono::nanoseconds cpu_start = thread_cpu_time(), wall_start = wall_time();
+    // Profiled, the VM reads the CPU clock around each run anyway, and its figures are compared
+    // with these: then the shaders are timed on the CPU clock too, exactly, and not scaled.
+    const bool cpu_clock_per_grid;
+    std::chrono::nanoseconds shader_clock() const { return cpu_clock_per_grid ? thread_cpu_time() : wall_time(); }
+    std::chrono::nanoseconds read_cost{};  // one shader_clock() read's own cost, on the CPU clock
 
     Worker(Shared& s)
         : sh(s), o(s.o), surface_services(s.view, false, s.o.object != Object::Plane),
-          light_services(s.view, true, s.o.object != Object::Plane), film(s.naov), lane_aov(N * s.naov) {}
+          light_services(s.view, true, s.o.object != Object::Plane), film(s.naov), lane_aov(N * s.naov),
+          cpu_clock_per_grid(s.o.profile) {
+        if (cpu_clock_per_grid) read_cost = cpu_read_cost();
+    }
 
     bool init();
     bool run_tile(int job);
@@ -431,7 +455,7 @@ struct Worker {
 void Worker::add_times() {
     const double wall = static_cast<double>((wall_time() - wall_start).count());
     const double cpu = static_cast<double>((thread_cpu_time() - cpu_start).count());
-    const double share = wall > 0 ? std::clamp(cpu / wall, 0.0, 1.0) : 1.0;
+    const double share = cpu_clock_per_grid ? 1.0 : wall > 0 ? std::clamp(cpu / wall, 0.0, 1.0) : 1.0;
     const auto scaled = [&](std::chrono::nanoseconds t) { return static_cast<int64_t>(static_cast<double>(t.count()) * share); };
     sh.surface_ns += scaled(surface_wall);
     sh.displacement_ns += scaled(displacement_wall);
@@ -502,9 +526,9 @@ bool Worker::init() {
     }
     // Lights run for a grid only if the surface asks for light; their time is not the surface's.
     surface_services.m_light_runner = [this]() -> std::string {
-        auto lights_start = wall_time();
+        auto lights_start = shader_clock();
         std::string lights_error = run_lights();
-        light_time += wall_time() - lights_start;
+        light_time += shader_clock() - lights_start + read_cost;
         return lights_error;
     };
     return true;
@@ -577,9 +601,9 @@ bool Worker::shade(int sample, int x0, int y0) {
     if (displacement) {
         Vm& dv = *displacement;
         bind_globals(displacement_slots, hits, lanes);
-        auto start = wall_time();
+        auto start = shader_clock();
         if (!dv.run(tw, th, err, hits.mask, seed)) return sh.fail(err);
-        displacement_wall += wall_time() - start;
+        displacement_wall += shader_clock() - start;
         // What the displacement left in P and N is the surface's P and N.
         for (int c = 0; c < 3; ++c)
             for (int l = 0; l < lanes; ++l) {
@@ -593,7 +617,7 @@ bool Worker::shade(int sample, int x0, int y0) {
     // Time in the surface shader, less the light shaders it runs (the same VMs whether the
     // surface is a VM or native): what a VM/native ratio compares.
     light_time = {};
-    auto surface_start = wall_time();
+    auto surface_start = shader_clock();
     if (surface) {
         if (!surface->run(tw, th, err, hits.mask, seed)) return sh.fail(err);
         sh.instructions += surface->executed();
@@ -620,14 +644,14 @@ bool Worker::shade(int sample, int x0, int y0) {
         g.services = &surface_services;
         (*sh.native)(g);
     }
-    surface_wall += std::max(wall_time() - surface_start - light_time, std::chrono::nanoseconds{0});
+    surface_wall += std::max(shader_clock() - surface_start - light_time - read_cost, std::chrono::nanoseconds{0});
     if (!surface_services.m_light_error.empty()) return sh.fail(surface_services.m_light_error);
     if (atmosphere) {
         // The atmosphere along the eye ray, after the surface (P, I, E as the surface's).
         bind_globals(atmosphere_slots, hits, lanes);
-        auto atmosphere_start = wall_time();
+        auto atmosphere_start = shader_clock();
         bool ran = atmosphere->run(tw, th, hits.mask, surface_slots.Ci, surface_slots.Oi, seed, err);
-        atmosphere_wall += wall_time() - atmosphere_start;
+        atmosphere_wall += shader_clock() - atmosphere_start;
         if (!ran || !(err = surface_services.m_light_error).empty()) return sh.fail(err);
     }
     ++sh.grids;
