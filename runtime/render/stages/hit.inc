@@ -97,9 +97,10 @@ void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float
 }
 
 // The hits' globals from where the rays met the shapes: on the square (kSquare) or on the sphere
-// and the ground.
+// and the ground. round_lanes: some lane is on the sphere; all_met: every lane met a shape.
 template <bool kSquareOnly>
-void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po)[kLanes], bool round_lanes, Hits& out) {
+void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po)[kLanes], bool round_lanes, bool all_met,
+                 Hits& out) {
     constexpr bool square = kSquareOnly;
     // The sphere's parametrisation: u from the longitude, v from the latitude, and the sines and
     // cosines of both that dPdu and dPdv need (zeros, as sphere_angles leaves off the sphere, when
@@ -191,6 +192,14 @@ void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po
             out.dPdv[2][l] = round ? dpdv.z : flat_dpdv.z;
         }
     }
+    out.zeroed = false;
+    if (all_met) {
+        // Every lane met the object: nothing to mask.
+        out.any = n > 0;
+        std::fill_n(out.mask, n, uint8_t{1});
+        for (int c = 0; c < 3; ++c) std::copy_n(out.N[c], n, out.Ng[c]);
+        return;
+    }
     // The misses: mask 0 and zeros.
     int hits = 0;
     for (int l = 0; l < n; ++l) {
@@ -213,7 +222,6 @@ void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po
         out.v[l] = in ? out.v[l] : 0.0f;
     }
     out.any = hits > 0;
-    out.zeroed = false;
 }
 
 // A grid that meets nothing: mask 0 and zeros, written only when the grid before left something
@@ -250,13 +258,13 @@ void hit(const View& view, Object object, const Rays& rays, Hits& out) {
         meet_square(view.pos, rays, shape, po);
         count_shapes(n, shape, met, round);
         if (met == 0) return clear_hits(n, out);
-        hit_globals<true>(view, n, shape, po, false, out);
+        hit_globals<true>(view, n, shape, po, false, met == n, out);
     } else {
         if (object == Object::SpherePlane) meet_sphere<true>(view.pos, rays, shape, po);
         else meet_sphere<false>(view.pos, rays, shape, po);
         count_shapes(n, shape, met, round);
         if (met == 0) return clear_hits(n, out);
-        hit_globals<false>(view, n, shape, po, round > 0, out);
+        hit_globals<false>(view, n, shape, po, round > 0, met == n, out);
     }
 }
 
