@@ -1,9 +1,12 @@
 // The renderer's stages (runtime/render/pipeline.h) against hand geometry computed here in double:
 // the camera rays, the sphere's and the square's hits (P, N, u, v, dPdu, dPdv), and the film's
 // box and gaussian weights; on every SIMD target the machine has.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -127,6 +130,85 @@ TEST(PipelineStages, SphereHitsAreTheClosedFormOnEveryTarget) {
             ++checked;
         }
         EXPECT_GT(checked, 150);
+    }
+}
+
+TEST(PipelineStages, ReusedHitsGiveWhatAFreshGridGivesAfterEmptyFullAndPartialGrids) {
+    // The hit stage writes an empty grid's zeros once per run of empty grids (Hits::zeroed) and
+    // skips the masking on a grid whose every lane hits: one Hits reused through grids that
+    // miss, hit everywhere, hit in part, and miss again (a smaller grid, then a larger one) must
+    // hold what a fresh Hits holds after each, bit for bit, with every miss zero.
+    test::TargetScope restore;
+    RenderOptions o;
+    o.width = o.height = 128;
+    o.object = Object::Sphere;
+    struct Window {
+        int x0, y0, tw, th;
+        const char* what;
+    };
+    // How many of a window's rays meet the sphere, by the camera in double.
+    const HandCamera cam(o);
+    const auto met = [&](int x0, int y0, int tw, int th) {
+        int m = 0;
+        for (int l = 0; l < tw * th; ++l) {
+            const D3 d = cam.ray(x0 + l % tw + 0.5, y0 + l / tw + 0.5);
+            const double b = dot(cam.pos, d), disc = b * b - (dot(cam.pos, cam.pos) - 1);
+            m += disc > 0 ? 1 : 0;
+        }
+        return m;
+    };
+    // A tile along the middle row that the outline crosses.
+    int edge = -1;
+    for (int x0 = 0; x0 < 64 && edge < 0; x0 += 4)
+        if (const int m = met(x0, 56, 16, 16); m > 16 && m < 240) edge = x0;
+    ASSERT_GE(edge, 0);
+    const Window windows[] = {{0, 0, 16, 16, "empty corner"},      {56, 56, 16, 16, "full centre"},
+                              {0, 0, 8, 4, "small empty"},         {0, 0, 16, 16, "empty again"},
+                              {edge, 56, 16, 16, "partial edge"},  {112, 112, 16, 16, "empty last"},
+                              {56, 56, 16, 16, "full again"}};
+    for (const Window& w : windows) {
+        const int m = met(w.x0, w.y0, w.tw, w.th);
+        const std::string what = w.what;
+        if (what.find("empty") != std::string::npos) {
+            ASSERT_EQ(m, 0) << what;
+        } else if (what.find("full") != std::string::npos) {
+            ASSERT_EQ(m, w.tw * w.th) << what;
+        }
+    }
+    const stage::View view = stage::make_view(o);
+    const stage::RayFrame frame(o, view);
+    for (const std::string& target : simd::available_targets()) {
+        std::string error;
+        ASSERT_TRUE(simd::use_target(target, error)) << error;
+        SCOPED_TRACE(target);
+        auto reused = std::make_unique<stage::Hits>();
+        auto rays = std::make_unique<stage::Rays>();
+        for (const Window& w : windows) {
+            SCOPED_TRACE(w.what);
+            stage::camera_rays(frame, w.x0, w.y0, w.tw, w.th, 0, *rays);
+            stage::hit(view, o.object, *rays, *reused);
+            const Grid fresh(o, w.x0, w.y0, w.tw, w.th);
+            const stage::Hits& f = *fresh.hits;
+            const int n = w.tw * w.th;
+            EXPECT_EQ(reused->any, f.any);
+            for (int l = 0; l < n; ++l) {
+                ASSERT_EQ(reused->mask[l], f.mask[l]) << "lane " << l;
+                const bool in = f.mask[l] != 0;
+                for (int c = 0; c < 3; ++c)
+                    for (const auto& [got, want] : {std::pair{reused->P, f.P}, {reused->N, f.N}, {reused->Ng, f.Ng},
+                                                    {reused->dPdu, f.dPdu}, {reused->dPdv, f.dPdv}}) {
+                        ASSERT_EQ(std::bit_cast<uint32_t>(got[c][l]), std::bit_cast<uint32_t>(want[c][l])) << "lane " << l;
+                        if (!in) {
+                            ASSERT_EQ(got[c][l], 0.0f) << "lane " << l;
+                        }
+                    }
+                ASSERT_EQ(std::bit_cast<uint32_t>(reused->u[l]), std::bit_cast<uint32_t>(f.u[l])) << "lane " << l;
+                ASSERT_EQ(std::bit_cast<uint32_t>(reused->v[l]), std::bit_cast<uint32_t>(f.v[l])) << "lane " << l;
+                if (!in) {
+                    ASSERT_TRUE(reused->u[l] == 0.0f && reused->v[l] == 0.0f) << "lane " << l;
+                }
+            }
+        }
     }
 }
 
