@@ -103,7 +103,9 @@ struct RenderStats {
     uint64_t instructions = 0;   // VM dispatches of the surface shader, summed over grids
     uint64_t grids = 0;
     /// CPU time inside the surface shader (the VM's runs, or the native function), summed over
-    /// the threads; the light shaders it triggers are not counted.
+    /// the threads; the light shaders it triggers are not counted. Each grid is timed on the
+    /// steady clock and each thread's sum scaled by its share of the CPU over the render (read on
+    /// its CPU clock at its start and end); with RenderOptions::profile, on the CPU clock per grid.
     double surface_seconds = 0;
     /// The shaders' warnings (a texture that cannot be read: once per file and shader line).
     std::vector<std::string> warnings;
