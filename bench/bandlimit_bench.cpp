@@ -4,7 +4,8 @@
 // and its bandlimited version at 1 and 4 spp; each with its surface-shader CPU time (the median
 // of --runs renders), RMSE and largest difference against the reference, and the colour range it
 // reached. One CSV row per configuration on stdout; --images DIR also writes each image (.png)
-// and its difference from the reference, for the study's page of failures.
+// and its difference from the reference, for the study's page of failures. Every render weighs its
+// samples by the object's coverage of their cells (RenderOptions::coverage; --point-outline: not).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -49,6 +50,7 @@ int main(int argc, char** argv) {
     std::vector<int> spps = {1, 4, 16, 64};
     int size = 256, ref_spp = 1024, runs = 3, threads = 2;
     std::string images;
+    bool coverage = true;  // every render weighs its samples by the object's coverage (stages/coverage.h)
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
         auto next = [&]() -> std::string {
@@ -67,10 +69,11 @@ int main(int argc, char** argv) {
         else if (a == "--ref-spp") ref_spp = std::atoi(next().c_str());
         else if (a == "--runs") runs = std::atoi(next().c_str());
         else if (a == "--images") images = next();
+        else if (a == "--point-outline") coverage = false;
         else {
             std::fprintf(stderr,
                          "usage: bench_bandlimit [--shaders a,b] [--objects plane,sphere] [--spps 1,4,16] [--size N]\n"
-                         "                       [--ref-spp N] [--runs N] [--images DIR]\n");
+                         "                       [--ref-spp N] [--runs N] [--images DIR] [--point-outline]\n");
             return 2;
         }
     }
@@ -86,6 +89,7 @@ int main(int argc, char** argv) {
             base.width = base.height = size;
             base.object = object == "plane" ? render::Object::Plane : render::Object::Sphere;
             base.threads = threads;
+            base.coverage = coverage;
             // The reference: batches of 64 spp with their own seeds, averaged.
             std::vector<double> ref, coverage;
             const int batch = std::min(64, ref_spp);

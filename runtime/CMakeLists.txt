@@ -24,7 +24,8 @@ target_link_libraries(mortar_runtime PUBLIC mortar_bytecode glm::glm fmt::fmt)
 
 # The renderer (no image files: those are image_io's).
 add_library(mortar_render STATIC render/render.cpp render/stages.cpp render/scene.cpp render/shadow_map.cpp
-  render/stages/view.cpp render/stages/lanes.cpp render/stages/film.cpp)
+  render/stages/view.cpp render/stages/lanes.cpp render/stages/film.cpp
+  render/stages/coverage.cpp)
 target_link_libraries(mortar_render PUBLIC mortar_runtime)
 find_package(Threads REQUIRED)
 target_link_libraries(mortar_render PUBLIC Threads::Threads)

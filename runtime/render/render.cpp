@@ -23,6 +23,7 @@
 #include "runtime/camera_spaces.h"
 #include "runtime/hash.h"
 #include "runtime/render/pipeline.h"
+#include "runtime/render/stages/coverage.h"
 #include "runtime/render/stages.h"
 #include "runtime/render/scene.h"
 #include "runtime/render/shadow_map.h"
@@ -349,6 +350,7 @@ struct Shared {
     const SceneQueries& queries;
     const stage::RayFrame frame;
     const stage::GaussianWeights gaussian_weights;
+    const stage::Outline outline;
     struct Aov {
         uint32_t reg;
         int comps;
@@ -379,7 +381,8 @@ struct Shared {
     Shared(const RenderOptions& opt, const View& v, const ShaderInstance* s, const NativeSurface* n,
            const std::vector<ShaderInstance>& l, const SceneMaps& m, const CameraSpaces& sp, const SceneQueries& q, Image& image)
         : o(opt), view(v), surface(s), native(n), lights(l), maps(m), spaces(sp), queries(q), frame(opt, v),
-          gaussian_weights(frame, opt.spp), out(image) {}
+          gaussian_weights(frame, opt.spp),
+          outline(opt.coverage ? stage::make_outline(opt, v, frame) : stage::Outline()), out(image) {}
 
     bool fail(const std::string& error) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -410,6 +413,7 @@ struct Worker {
     stage::Samples samples;
     stage::Film film;
     float behind[3][N];  // what each lane sees past the object
+    float cover[N];      // how much of each lane's cell the object covers
     std::vector<TextureLookup> sky_query;
     std::vector<int> sky_lanes;
     std::vector<float> sky_rgb = std::vector<float>(3 * N);
@@ -646,6 +650,7 @@ bool Worker::run_tile(int job) {
         if (o.cancel && o.cancel->load(std::memory_order_relaxed)) return sh.fail("cancelled");
         seed = static_cast<uint32_t>(tile * o.spp + sample);
         stage::camera_rays(sh.frame, x0, y0, tw, th, sample, rays);
+        stage::coverage(sh.outline, sh.frame, x0, y0, tw, sample, rays, cover);
         stage::hit(sh.view, o.object, rays, hits);
         const bool any = hits.any;
         if (any) {
@@ -660,12 +665,12 @@ bool Worker::run_tile(int job) {
         }
         for (int c = 0; c < 3; ++c) std::fill_n(behind[c], lanes, sh.bg[c]);
         if (!o.environment.empty()) {
-            // The sky behind each lane that shows it: a miss, or a hit the surface left partly
-            // transparent (an opaque hit needs no lookup).
+            // The sky behind each lane that shows it: a miss, a hit the surface left partly
+            // transparent or one that covers part of its cell (an opaque, covering hit needs no lookup).
             sky_lanes.clear();
             sky_query.clear();
             for (int l = 0; l < lanes; ++l) {
-                if (hits.mask[l] && (!oi || (oi[l] == 1 && oi[l + N] == 1 && oi[l + 2 * N] == 1))) continue;
+                if (hits.mask[l] && cover[l] == 1.0f && (!oi || (oi[l] == 1 && oi[l + N] == 1 && oi[l + 2 * N] == 1))) continue;
                 sky_lanes.push_back(l);
                 TextureLookup at;
                 for (int c = 0; c < 3; ++c) {
@@ -683,6 +688,7 @@ bool Worker::run_tile(int job) {
         }
         uint64_t shaded = 0, bad = 0;
         stage::composite(hits.mask, lanes, ci, oi, behind, samples, shaded, bad);
+        stage::blend_coverage(cover, lanes, behind, samples);
         sh.samples += shaded;
         sh.nonfinite += bad;
         const float* aov = nullptr;

@@ -42,6 +42,10 @@ struct RenderOptions {
     int width = 512, height = 512;
     int spp = 1;                 // samples per pixel, stratified
     bool jitter = true;          // jitter within strata (never with one sample: it sits at the centre)
+    /// Each sample weighted by how much of its cell the object covers (stages/coverage.h), shaded
+    /// inside the covered part: outlines without stair steps at any sample count. Off: a sample
+    /// counts as covered when its ray hits (what the goldens and the per-pixel tests assume).
+    bool coverage = false;
     Filter filter = Filter::Box;
     uint32_t seed = 1;
     int threads = 1;
