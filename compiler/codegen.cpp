@@ -171,6 +171,8 @@ private:
     bool fract_source(const Expr& y, Reg& centre, Reg& width, Reg& period);
     Reg bl_fract_assign(const Expr& e);
     void bl_forget(const Symbol* written);
+    void bl_moments(const Expr* source, Reg x, Reg& width, Reg& centre);
+    bool bl_var_moments(const Expr& v, Reg& width, Reg& centre);
 
     // --- optimisation ---
     void remove_dead_code();
@@ -203,8 +205,8 @@ private:
     std::vector<LoopInfo> m_loops;
     std::vector<InlineInfo> m_inlines;
     int m_varying_depth = 0;  // varying constructs open around the code being generated
-    // --bandlimit: a variable's footprint width and centre, taken once per statement for all the
-    // operations on it there (cleared at each statement and at each assignment).
+    // --bandlimit: a variable's footprint width and centre, taken once for all the operations on
+    // it in straight-line code (forgotten when it is written, and at every branch, loop and call).
     std::unordered_map<const Symbol*, std::pair<Reg, Reg>> m_bl_moments;
     // --bandlimit's fract idiom over straight-line code: v = floor(x) (v -> x), then x -= v makes x
     // the exact fract of its old value, whose footprint centre and width are kept here, so steps
@@ -1034,6 +1036,11 @@ Reg Codegen::gen_builtin(const Expr& e, Reg want) {
 Reg Codegen::gen_inline(const Expr& e, Reg want) {
     m_bl_floor_of.clear();  // --bandlimit's fract idiom is followed within straight-line code only
     m_bl_fract.clear();
+    m_bl_moments.clear();  // nor do its moments hold across the body, which may write any variable
+    struct ForgetAfter {
+        Codegen& cg;
+        ~ForgetAfter() { cg.m_bl_moments.clear(); }
+    } forget_after{*this};
     (void)want;  // the result gets its own register: returns write it under partial masks
     const Function& f = *e.function;
     std::unordered_map<const Symbol*, Reg> frame;
@@ -1103,12 +1110,16 @@ void Codegen::store(const Expr& target, Reg value) {
 }
 
 Reg Codegen::gen_assign(const Expr& e, Reg want) {
-    m_bl_moments.clear();  // the variable it writes has new moments
     (void)want;
     const Expr& lhs = *e.args[0];
     const Expr& rhs = *e.args[1];
     if (m_opts.bandlimit && lhs.kind == ExprKind::Ident && lhs.symbol) {
-        if (Reg r = bl_fract_assign(e); r.valid()) return r;
+        if (Reg r = bl_fract_assign(e); r.valid()) return r;  // (it reads x's moments, then forgets them)
+    }
+    // The variable it writes has new moments (a part of one: the whole is forgotten).
+    if (lhs.kind == ExprKind::Ident && lhs.symbol) m_bl_moments.erase(root(lhs.symbol));
+    else m_bl_moments.clear();
+    if (m_opts.bandlimit && lhs.kind == ExprKind::Ident && lhs.symbol) {
         const Symbol* target = root(lhs.symbol);
         bl_forget(target);
         if (e.op == TokKind::ASSIGN && rhs.kind == ExprKind::Call && rhs.builtin && rhs.builtin->name == "floor" &&
@@ -1223,12 +1234,17 @@ void Codegen::gen_if(const Stmt& s) {
     m_bl_fract.clear();
     struct Forget {  // nor does anything learnt inside a branch hold after it
         Codegen& cg;
+        bool moments = false;
         ~Forget() {
             cg.m_bl_floor_of.clear();
             cg.m_bl_fract.clear();
+            if (moments) cg.m_bl_moments.clear();
         }
     } forget{*this};
     if (m_opts.bandlimit && gen_if_blended(s)) return;
+    // Branches under a mask: moments taken in them hold only on their lanes.
+    m_bl_moments.clear();
+    forget.moments = true;
     Reg c = gen(*s.cond);
     if (const auto* cv = const_value(c); cv && m_opts.optimize) {
         if ((*cv)[0] != 0)
@@ -1396,7 +1412,18 @@ void Codegen::gen_illuminance(const Stmt& s) {
 
 void Codegen::gen_stmt(const Stmt& s) {
     if (m_diags.saturated()) return;
-    m_bl_moments.clear();
+    // --bandlimit's moments hold over straight-line code only.
+    // (gen_if forgets them itself unless it blends both branches on every lane.)
+    const bool straight = s.kind == StmtKind::Block || s.kind == StmtKind::Expr || s.kind == StmtKind::Decl ||
+                          s.kind == StmtKind::Empty || s.kind == StmtKind::If;
+    if (!straight) m_bl_moments.clear();
+    struct ForgetAfter {
+        Codegen& cg;
+        bool forget;
+        ~ForgetAfter() {
+            if (forget) cg.m_bl_moments.clear();
+        }
+    } forget_after{*this, !straight};
     set_line(s.loc);
     size_t mark = m_temps_in_use.size();
     switch (s.kind) {
@@ -1761,6 +1788,7 @@ bool same_value(const Expr& a, const Expr& b) {
 }
 
 void Codegen::bl_forget(const Symbol* written) {
+    m_bl_moments.erase(written);
     m_bl_fract.erase(written);
     m_bl_floor_of.erase(written);
     for (auto it = m_bl_floor_of.begin(); it != m_bl_floor_of.end();)
@@ -1782,9 +1810,8 @@ Reg Codegen::bl_fract_assign(const Expr& e) {
     auto it = m_bl_floor_of.find(root(v->symbol));
     if (it == m_bl_floor_of.end() || it->second != x || lhs.type.base != BaseType::Float) return {};
     Reg xr = var_reg(lhs.symbol);
-    for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
-    Reg width = emit_call(row_of("filterwidth", "f(f)"), new_reg(RegKind::Float, true), {xr});
-    Reg centre = emit_call(row_of("filtercenter", "f(f)"), new_reg(RegKind::Float, true), {xr});
+    Reg width, centre;
+    bl_var_moments(lhs, width, centre);  // kept in registers of their own: they outlive x's old value
     Reg whole = emit_call(row_of("floor", "f(f)"), temp(RegKind::Float, true), {xr});
     emit(Op::SUB, xr.id, xr.id, whole.id);
     bl_forget(x);
@@ -1816,9 +1843,7 @@ bool Codegen::fract_source(const Expr& y, Reg& centre, Reg& width, Reg& period) 
     }
     if (!a || a->type.base != BaseType::Float || !vary(*a)) return false;
     Reg ar = convert(gen(*a), RegKind::Float);
-    for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
-    width = emit_call(row_of("filterwidth", "f(f)"), temp(RegKind::Float, true), {ar});
-    centre = emit_call(row_of("filtercenter", "f(f)"), temp(RegKind::Float, true), {ar});
+    bl_moments(a, ar, width, centre);
     return true;
 }
 
@@ -1831,20 +1856,60 @@ void Codegen::note(SourceLoc loc, const std::string& what) {
     if (std::find(notes.begin(), notes.end(), line) == notes.end()) notes.push_back(line);
 }
 
+// A varying float variable's footprint width and centre: taken once (filterwidth and filtercenter,
+// into registers of their own) and reused until the variable is written. False for anything else.
+bool Codegen::bl_var_moments(const Expr& v, Reg& width, Reg& centre) {
+    if (v.kind != ExprKind::Ident || !v.symbol || v.type.base != BaseType::Float || v.type.is_array() || !vary(v)) return false;
+    const Symbol* var = root(v.symbol);
+    auto it = m_bl_moments.find(var);
+    if (it == m_bl_moments.end()) {
+        for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
+        Reg value = var_reg(v.symbol);
+        Reg w = emit_call(row_of("filterwidth", "f(f)"), new_reg(RegKind::Float, true), {value});
+        Reg c = emit_call(row_of("filtercenter", "f(f)"), new_reg(RegKind::Float, true), {value});
+        it = m_bl_moments.emplace(var, std::make_pair(w, c)).first;
+    }
+    width = it->second.first;
+    centre = it->second.second;
+    return true;
+}
+
+// The footprint width and centre of x, the value of `source` (null: unknown). A variable's are
+// shared (bl_var_moments); for k v, v k, v / k, v + k, k + v, v - k and k - v with k a constant,
+// they follow from v's by the chain rule (width |k| w or w / |k|, centre the same affine map of
+// v's), with no derivative pass of their own. Anything else takes filterwidth and filtercenter.
+void Codegen::bl_moments(const Expr* source, Reg x, Reg& width, Reg& centre) {
+    if (source && bl_var_moments(*source, width, centre)) return;
+    if (source && source->kind == ExprKind::Binary && source->type.base == BaseType::Float && source->args.size() == 2) {
+        const TokKind op = source->op;
+        const bool affine = op == TokKind::STAR || op == TokKind::SLASH || op == TokKind::PLUS || op == TokKind::MINUS;
+        for (int side = 0; affine && side < 2; ++side) {
+            const Expr& v = *source->args[side];
+            const Expr& k = *source->args[1 - side];
+            if (op == TokKind::SLASH && side == 1) break;  // k / v is not affine in v
+            if (k.type.base != BaseType::Float || vary(k) || !same_value(k, k)) continue;
+            Reg kr = gen(k);
+            const std::vector<float>* kv = const_value(kr);
+            Reg vw, vc;
+            if (!kv || kv->size() != 1 || !bl_var_moments(v, vw, vc)) continue;
+            const float kf = (*kv)[0];
+            if (op == TokKind::STAR) width = binary_op(TokKind::STAR, vw, const_float(std::fabs(kf)), {});
+            else if (op == TokKind::SLASH) width = binary_op(TokKind::SLASH, vw, const_float(std::fabs(kf)), {});
+            else width = vw;
+            centre = side == 0 ? binary_op(op, vc, kr, {}) : binary_op(op, kr, vc, {});
+            return;
+        }
+    }
+    for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
+    width = emit_call(row_of("filterwidth", "f(f)"), temp(RegKind::Float, true), {x});
+    centre = emit_call(row_of("filtercenter", "f(f)"), temp(RegKind::Float, true), {x});
+}
+
 // rule(before..., centre(x), width(x), after...) into a float.
 Reg Codegen::smooth1(const char* rule, const char* sig, Reg x, std::vector<Reg> before, std::vector<Reg> after, Reg want,
                      const Expr* source) {
-    for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
-    const Symbol* var = source && source->kind == ExprKind::Ident && source->symbol ? root(source->symbol) : nullptr;
     Reg width, centre;
-    if (auto it = var ? m_bl_moments.find(var) : m_bl_moments.end(); it != m_bl_moments.end()) {
-        width = it->second.first;
-        centre = it->second.second;
-    } else {
-        width = emit_call(row_of("filterwidth", "f(f)"), temp(RegKind::Float, true), {x});
-        centre = emit_call(row_of("filtercenter", "f(f)"), temp(RegKind::Float, true), {x});
-        if (var) m_bl_moments[var] = {width, centre};
-    }
+    bl_moments(source, x, width, centre);
     before.push_back(centre);
     before.push_back(width);
     before.insert(before.end(), after.begin(), after.end());
@@ -2073,13 +2138,20 @@ bool Codegen::gen_if_blended(const Stmt& s) {
     }
     Reg w = cond_weight(*s.cond);
     for (const Reg& r : vars) start.push_back(move_into(r, temp(r.kind, true)));
+    // Every lane runs both branches, so the moments of what they do not assign hold throughout;
+    // those of what they assign are forgotten as each branch's values are put back.
+    const auto forget_assigned = [&]() {
+        for (const Symbol* v : assigned) m_bl_moments.erase(v);
+    };
     gen_stmt(*s.body[0]);
+    forget_assigned();
     std::vector<Reg> then_values;
     for (size_t i = 0; i < vars.size(); ++i) {
         then_values.push_back(move_into(vars[i], temp(vars[i].kind, true)));
         move_into(start[i], vars[i]);
     }
     if (s.body.size() > 1) gen_stmt(*s.body[1]);
+    forget_assigned();
     set_line(s.loc);
     for (size_t i = 0; i < vars.size(); ++i) emit_call(row_of("mix", "g(g,g,f)"), vars[i], {vars[i], then_values[i], w});
     note(s.loc, "if blended by its smoothed condition");
