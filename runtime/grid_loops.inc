@@ -47,8 +47,11 @@ inline void chain_rule_loop(const GridDerivs& g, const float* fdx, const float* 
         const bool hx = g.right[i] | g.left[i], hy = g.down[i] | g.up[i];
         const float u2 = rsl::safe_div(sdx * vdy - sdy * vdx, det);
         const float v2 = rsl::safe_div(sdy * udx - sdx * udy, det);
-        const float u1 = (hx & (udx != 0.0f)) ? rsl::safe_div(sdx, udx) : ((hy & (udy != 0.0f)) ? rsl::safe_div(sdy, udy) : 0.0f);
-        const float v1 = (hy & (vdy != 0.0f)) ? rsl::safe_div(sdy, vdy) : ((hx & (vdx != 0.0f)) ? rsl::safe_div(sdx, vdx) : 0.0f);
+        // param_derivs' one-direction rule: each axis serves the parameter that changes more along it.
+        const bool x_u = hx & (udx != 0.0f) & (std::fabs(udx) >= std::fabs(vdx));
+        const bool y_v = hy & (vdy != 0.0f) & (std::fabs(vdy) >= std::fabs(udy));
+        const float u1 = x_u ? rsl::safe_div(sdx, udx) : ((hy & (udy != 0.0f) & !y_v) ? rsl::safe_div(sdy, udy) : 0.0f);
+        const float v1 = y_v ? rsl::safe_div(sdy, vdy) : ((hx & (vdx != 0.0f) & !x_u) ? rsl::safe_div(sdx, vdx) : 0.0f);
         const bool solve = std::fabs(det) > 1e-20f;
         ddu[i] = solve ? u2 : u1;
         ddv[i] = solve ? v2 : v1;

@@ -858,11 +858,14 @@ void param_derivs(Exec& x, const Chain& c, int i, const float* p, bool varying, 
         ddv = rsl::safe_div(sf.dy * su.dx - sf.dx * su.dy, c.det);
         return;
     }
-    // One row or one column: each direction on its own.
-    if (su.hx && su.dx != 0) ddu = rsl::safe_div(sf.dx, su.dx);
-    else if (su.hy && su.dy != 0) ddu = rsl::safe_div(sf.dy, su.dy);
-    if (sv.hy && sv.dy != 0) ddv = rsl::safe_div(sf.dy, sv.dy);
-    else if (sv.hx && sv.dx != 0) ddv = rsl::safe_div(sf.dx, sv.dx);
+    // One row or one column: each direction tells the rate of the parameter that changes more
+    // along it (the other's change there is rounding, not a rate); the other parameter's stays 0.
+    const bool x_u = su.hx && su.dx != 0 && std::fabs(su.dx) >= std::fabs(sv.dx);
+    const bool y_v = sv.hy && sv.dy != 0 && std::fabs(sv.dy) >= std::fabs(su.dy);
+    if (x_u) ddu = rsl::safe_div(sf.dx, su.dx);
+    else if (su.hy && su.dy != 0 && !y_v) ddu = rsl::safe_div(sf.dy, su.dy);
+    if (y_v) ddv = rsl::safe_div(sf.dy, sv.dy);
+    else if (sv.hx && sv.dx != 0 && !x_u) ddv = rsl::safe_div(sf.dx, sv.dx);
 }
 
 // The renderer's footprint of lane i's sample (ShadingServices::footprint): how u and v change

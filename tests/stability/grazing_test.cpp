@@ -198,12 +198,9 @@ TEST(Grazing, WhereOnlyOneDirectionIsKnownTheOtherDerivativeStaysBounded) {
     ASSERT_GT(one_way, 50);
     RecordProperty("one_way", one_way);
     RecordProperty("wild", wild);
-    if (wild > 0)
-        GTEST_SKIP() << "known bug (runtime/kernels.cpp, param_derivs' one-direction fallback): with no neighbour along y it "
-                        "takes Dv(s) = (s's change along x) / (v's change along x), and v's change along a row is rounding "
-                        "noise (1e-7) or 0: "
-                     << wild << " of " << one_way << " such pixels have |Dv(s)| > 1, e.g. " << first;
-    EXPECT_EQ(wild, 0);
+    // Once a bug (98 pixels up to 1e5: the fallback took v's rounding along the row for its rate);
+    // each axis now serves the parameter that changes more along it.
+    EXPECT_EQ(wild, 0) << first;
 }
 
 TEST(Grazing, LitShadersNeverSparkle) {
