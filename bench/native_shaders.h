@@ -117,10 +117,14 @@ public:
             ddv = rsl::safe_div(sf.dy * c.su.dx - sf.dx * c.su.dy, c.det);
             return;
         }
-        if (c.su.hx && c.su.dx != 0) ddu = rsl::safe_div(sf.dx, c.su.dx);
-        else if (c.su.hy && c.su.dy != 0) ddu = rsl::safe_div(sf.dy, c.su.dy);
-        if (c.sv.hy && c.sv.dy != 0) ddv = rsl::safe_div(sf.dy, c.sv.dy);
-        else if (c.sv.hx && c.sv.dx != 0) ddv = rsl::safe_div(sf.dx, c.sv.dx);
+        // The VM's one-direction rule (kernels.cpp, param_derivs): each axis serves the parameter
+        // that changes more along it.
+        const bool x_u = c.su.hx && c.su.dx != 0 && std::fabs(c.su.dx) >= std::fabs(c.sv.dx);
+        const bool y_v = c.sv.hy && c.sv.dy != 0 && std::fabs(c.sv.dy) >= std::fabs(c.su.dy);
+        if (x_u) ddu = rsl::safe_div(sf.dx, c.su.dx);
+        else if (c.su.hy && c.su.dy != 0 && !y_v) ddu = rsl::safe_div(sf.dy, c.su.dy);
+        if (y_v) ddv = rsl::safe_div(sf.dy, c.sv.dy);
+        else if (c.sv.hx && c.sv.dx != 0 && !x_u) ddv = rsl::safe_div(sf.dx, c.sv.dx);
     }
 
     /// filterwidth(p) at lane i: with the renderer's footprint, the length of p's change across it
