@@ -135,21 +135,29 @@ template <float (*F)(const float*, const float*), int D, bool Periodic, bool Tri
     if constexpr (Triple) return shaped<Vec3, &as_triple<F, D>, D, Periodic>(in);
     else return shaped<float, F, D, Periodic>(in);
 }
-// The lecture's gradient noise through the SIMD kernel (runtime/simd_noise.cpp), for a varying
-// result: each component into a scratch run of lanes, then into the destination (only the running
-// lanes when the grid is masked). The kernel's bits are the scalar function's.
-template <int D, bool Signed, bool Triple> void k_gradient_simd(Exec& x, const PInstr& in) {
-    simd::Coords at;
-    // Operand 1 is x, s or P; operand 2 is t or time. A uniform triple's components are adjacent.
-    constexpr int kFromFirst = D == 2 ? 1 : D < 3 ? D : 3;  // axes read from operand 1
+// The noise family through the SIMD kernels (runtime/simd_noise.cpp), for a varying result: each
+// component into a scratch run of lanes, then into the destination (only the running lanes when
+// the grid is masked). The kernels' bits are the scalar functions'.
+// Operands from `first` on hold D axes: x; s, t; P; or P, time. A uniform triple's components are
+// adjacent, a varying one's N apart.
+template <int D> void read_axes(const PInstr& in, int first, const float** p, bool* varying) {
+    constexpr int kFromFirst = D == 2 ? 1 : D < 3 ? D : 3;  // axes read from operand `first`
     for (int k = 0; k < kFromFirst; ++k) {
-        at.varying[k] = in.varying[1];
-        at.p[k] = in.p[1] + (in.varying[1] ? k * N : k);
+        varying[k] = in.varying[first];
+        p[k] = in.p[first] + (in.varying[first] ? k * N : k);
     }
     if constexpr (D == 2 || D == 4) {
-        at.varying[D - 1] = in.varying[2];
-        at.p[D - 1] = in.p[2];
+        varying[D - 1] = in.varying[first + 1];
+        p[D - 1] = in.p[first + 1];
     }
+}
+template <simd::NoiseKind K, int D, bool Signed, bool Periodic, bool Triple> void k_noise_simd(Exec& x, const PInstr& in) {
+    simd::Coords at;
+    read_axes<D>(in, 1, at.p, at.varying);
+    if constexpr (Periodic) read_axes<D>(in, D == 1 || D == 3 ? 2 : 3, at.period, at.period_varying);
+    // A float-valued noise reads its coordinates as they are; a triple's components are the noise at
+    // offset points, the first one at offset 0 added (as_triple above).
+    at.add_offset = Triple;
     // A float result lane depends on the same lane of the inputs only, so an unmasked one may be
     // written in place; a triple's first component must not overwrite a point it still reads.
     constexpr int kComponents = Triple ? 3 : 1;
@@ -157,7 +165,7 @@ template <int D, bool Signed, bool Triple> void k_gradient_simd(Exec& x, const P
     const bool direct = x.full && !Triple;
     for (int c = 0; c < kComponents; ++c) {
         for (int k = 0; k < D; ++k) at.offset[k] = noise::kComponentOffset[c][k];
-        simd::gradient_noise(D, at, x.n, !Signed, direct ? in.p[0] : lanes[c]);
+        simd::lattice_noise(K, D, at, x.n, !Signed, direct ? in.p[0] : lanes[c]);
     }
     if (direct) return;
     for (int c = 0; c < kComponents; ++c) {
@@ -170,8 +178,18 @@ template <int D, bool Signed, bool Triple> void k_gradient_simd(Exec& x, const P
 
 template <int D, bool Signed, bool Periodic, bool Triple> Kernel noise_kernel(noise::Variant v, const PInstr& in) {
     using noise::Variant;
-    if constexpr (!Periodic)
-        if (v == Variant::Gradient && in.varying[0]) return &k_gradient_simd<D, Signed, Triple>;
+    using simd::NoiseKind;
+    if (in.varying[0]) {
+        switch (v) {
+        case Variant::Value: return &k_noise_simd<NoiseKind::Value, D, Signed, Periodic, Triple>;
+        case Variant::Improved: return &k_noise_simd<NoiseKind::Improved, D, Signed, Periodic, Triple>;
+        case Variant::Simplex:
+            // Periodic simplex noise is periodic gradient noise (noise::evaluate).
+            return &k_noise_simd<Periodic ? NoiseKind::Gradient : NoiseKind::Simplex, D, Signed, Periodic, Triple>;
+        case Variant::Gradient: break;
+        }
+        return &k_noise_simd<NoiseKind::Gradient, D, Signed, Periodic, Triple>;
+    }
     switch (v) {
     case Variant::Value: return lattice_kernel<&nz<Variant::Value, D, Signed>, D, Periodic, Triple>(in);
     case Variant::Improved: return lattice_kernel<&nz<Variant::Improved, D, Signed>, D, Periodic, Triple>(in);
@@ -1390,6 +1408,7 @@ template <int D, bool Signed, bool Periodic, bool Triple, int Fixed> Kernel sele
     return noise_kernel<D, Signed, Periodic, Triple>(Fixed < 0 ? c.noise : static_cast<noise::Variant>(Fixed), in);
 }
 template <int D, bool Triple> Kernel select_cell(const PInstr& in, const SelectContext&) {
+    if (in.varying[0]) return &k_noise_simd<simd::NoiseKind::Cell, D, false, false, Triple>;
     return lattice_kernel<&rsl_cell<D>, D, false, Triple>(in);
 }
 

@@ -421,9 +421,17 @@ template <class T, int D> T simplex_t(const T* p) noexcept {
 const Lattice& lattice() noexcept {
     static const struct Built {
         std::array<float, 4 * 2 * kSize> grad_of_perm[4];
+        std::array<float, 2 * kSize> value_of_perm;
+        std::array<float, 4 * kSize> simplex_edge;
         Lattice lattice;
         Built() {
             const Tables& t = tables();
+            for (size_t i = 0; i < 2 * kSize; ++i) value_of_perm[i] = t.values[static_cast<size_t>(t.perm[i])];
+            for (size_t h = 0; h < kSize; ++h)
+                for (size_t k = 0; k < 4; ++k) simplex_edge[4 * h + k] = k < 3 ? kEdge3[h % 12][k] : 0.0f;
+            lattice.perlin = t.perlin.data();
+            lattice.value_of_perm = value_of_perm.data();
+            lattice.simplex_edge = simplex_edge.data();
             for (int d = 0; d < 4; ++d) {
                 for (size_t i = 0; i < 2 * kSize; ++i)
                     for (size_t k = 0; k < 4; ++k)

@@ -117,9 +117,15 @@ inline float noise4(const Vec3& v, float t) noexcept {
 /// dimension D = 1..4 the gradients at the permutation's entries, `grad_of_perm[D - 1][4 * i + k]`
 /// = component k of the gradient at hash perm[i], so that the last axis' lookup and its gradient's
 /// are one gather.
+/// The other variants' tables likewise: Perlin's permutation, doubled (improved and simplex noise);
+/// `value_of_perm[i]` = the value noise's lattice value at hash perm[i] (512 entries); and
+/// `simplex_edge[4 * h + k]` = component k of the cube edge simplex noise takes for hash h (h % 12).
 struct Lattice {
     const int32_t* perm;
     const float* grad_of_perm[4];
+    const int32_t* perlin;
+    const float* value_of_perm;
+    const float* simplex_edge;
 };
 const Lattice& lattice() noexcept;
 
