@@ -26,26 +26,9 @@ namespace native_eq {
 namespace rsl = mortar::rsl;
 namespace simd = mortar::simd;
 constexpr int kGrid = mortar::kGridSize;
-namespace base {
-#include "bench/equal_work_native.inc"
-}  // namespace base
-#ifdef MORTAR_LANES_X86
-MORTAR_TARGET_BEGIN(MORTAR_SET_SSE4)
-namespace sse4 {
-#include "bench/equal_work_native.inc"
-}  // namespace sse4
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX2)
-namespace avx2 {
-#include "bench/equal_work_native.inc"
-}  // namespace avx2
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX512)
-namespace avx512 {
-#include "bench/equal_work_native.inc"
-}  // namespace avx512
-MORTAR_TARGET_END
-#endif
+#define MORTAR_PER_TARGET_FILE "bench/equal_work_native.inc"
+#define MORTAR_PER_TARGET_PREFIX eq
+#include "runtime/per_target.h"
 
 using Shader = void (*)(const float* u, const float* v, int n, float* ci);
 struct Builds {
@@ -53,10 +36,10 @@ struct Builds {
 };
 #ifdef MORTAR_LANES_X86
 #define MORTAR_NATIVE_BUILDS(NAME) \
-    ::native_eq::Builds { {&::native_eq::base::NAME, &::native_eq::sse4::NAME, &::native_eq::avx2::NAME, &::native_eq::avx512::NAME} }
+    ::native_eq::Builds { {&::native_eq::eq_scalar::NAME, &::native_eq::eq_sse4::NAME, &::native_eq::eq_avx2::NAME, &::native_eq::eq_avx512::NAME} }
 #else
 #define MORTAR_NATIVE_BUILDS(NAME) \
-    ::native_eq::Builds { {&::native_eq::base::NAME, &::native_eq::base::NAME, &::native_eq::base::NAME, &::native_eq::base::NAME} }
+    ::native_eq::Builds { {&::native_eq::eq_scalar::NAME, &::native_eq::eq_scalar::NAME, &::native_eq::eq_scalar::NAME, &::native_eq::eq_scalar::NAME} }
 #endif
 
 // Runs `fn` over a side_u x side_v grid in 16x16 tiles with u and v as slrun's runner sets them;
@@ -69,11 +52,12 @@ void run(Shader fn, int side_u, int side_v, std::vector<float>* ci, float& check
     for (int ty = 0; ty < side_v; ty += 16)
         for (int tx = 0; tx < side_u; tx += 16) {
             const int w = std::min(16, side_u - tx), h = std::min(16, side_v - ty);
-            for (int j = 0; j < h; ++j)
-                for (int i = 0; i < w; ++i) {
-                    u[j * w + i] = static_cast<float>(tx + i) * su;
-                    v[j * w + i] = static_cast<float>(ty + j) * sv;
-                }
+            // As run_grid builds a tile (runtime/grid.cpp).
+            for (int i = 0; i < w; ++i) u[i] = static_cast<float>(tx + i) * su;
+            for (int j = 0; j < h; ++j) {
+                if (j > 0) std::copy_n(u, w, u + j * w);
+                std::fill_n(v + j * w, w, static_cast<float>(ty + j) * sv);
+            }
             fn(u, v, w * h, out);
             checksum += out[0];
             if (ci)

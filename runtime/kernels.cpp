@@ -721,25 +721,10 @@ struct GridDerivs {
 
 // The grid-wide loops (runtime/grid_loops.inc) once per instruction set, as the lane loops are
 // (vm_internal.h); grid_loop(...) calls the build for the target in use.
-namespace grid_scalar {
-#include "runtime/grid_loops.inc"
-}  // namespace grid_scalar
+#define MORTAR_PER_TARGET_FILE "runtime/grid_loops.inc"
+#define MORTAR_PER_TARGET_PREFIX grid
+#include "runtime/per_target.h"
 #ifdef MORTAR_LANES_X86
-MORTAR_TARGET_BEGIN(MORTAR_SET_SSE4)
-namespace grid_sse4 {
-#include "runtime/grid_loops.inc"
-}  // namespace grid_sse4
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX2)
-namespace grid_avx2 {
-#include "runtime/grid_loops.inc"
-}  // namespace grid_avx2
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX512)
-namespace grid_avx512 {
-#include "runtime/grid_loops.inc"
-}  // namespace grid_avx512
-MORTAR_TARGET_END
 #define MORTAR_GRID_LOOP(CALL)                    \
     switch (simd::target_index()) {               \
     case 1: grid_sse4::CALL; break;               \

@@ -131,26 +131,9 @@ template <> inline void store_uniform<Mat4>(float* p, const Mat4& m) { std::memc
 // portable build in lanes_scalar, then SSE4, AVX2 and AVX-512 builds, each compiled for its set
 // only in its own region, so nothing they emit is shared with code the baseline machine runs.
 // `lanes<F>(in)` picks the build for the target in use when the program is prepared.
-namespace lanes_scalar {
-#include "runtime/lane_loops.inc"
-}  // namespace lanes_scalar
-#ifdef MORTAR_LANES_X86
-MORTAR_TARGET_BEGIN(MORTAR_SET_SSE4)
-namespace lanes_sse4 {
-#include "runtime/lane_loops.inc"
-}  // namespace lanes_sse4
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX2)
-namespace lanes_avx2 {
-#include "runtime/lane_loops.inc"
-}  // namespace lanes_avx2
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX512)
-namespace lanes_avx512 {
-#include "runtime/lane_loops.inc"
-}  // namespace lanes_avx512
-MORTAR_TARGET_END
-#endif
+#define MORTAR_PER_TARGET_FILE "runtime/lane_loops.inc"
+#define MORTAR_PER_TARGET_PREFIX lanes
+#include "runtime/per_target.h"
 
 /// The kernel of the lane loop for F and these operands, built for the SIMD target in use.
 template <auto F> Kernel lanes(const PInstr& in) {
