@@ -14,34 +14,11 @@
 
 namespace mortar::render::stage {
 
-namespace lanes_scalar {
-#include "runtime/render/stages/rays.inc"
-#include "runtime/render/stages/hit.inc"
-#include "runtime/render/stages/film.inc"
-}  // namespace lanes_scalar
-#ifdef MORTAR_LANES_X86
-MORTAR_TARGET_BEGIN(MORTAR_SET_SSE4)
-namespace lanes_sse4 {
-#include "runtime/render/stages/rays.inc"
-#include "runtime/render/stages/hit.inc"
-#include "runtime/render/stages/film.inc"
-}  // namespace lanes_sse4
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX2)
-namespace lanes_avx2 {
-#include "runtime/render/stages/rays.inc"
-#include "runtime/render/stages/hit.inc"
-#include "runtime/render/stages/film.inc"
-}  // namespace lanes_avx2
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX512)
-namespace lanes_avx512 {
-#include "runtime/render/stages/rays.inc"
-#include "runtime/render/stages/hit.inc"
-#include "runtime/render/stages/film.inc"
-}  // namespace lanes_avx512
-MORTAR_TARGET_END
-#endif
+#define MORTAR_PER_TARGET_FILE "runtime/render/stages/rays.inc"
+#define MORTAR_PER_TARGET_FILE_2 "runtime/render/stages/hit.inc"
+#define MORTAR_PER_TARGET_FILE_3 "runtime/render/stages/film.inc"
+#define MORTAR_PER_TARGET_PREFIX lanes
+#include "runtime/per_target.h"
 
 // The build of `fn` for the target the kernels use (simd.h).
 #ifdef MORTAR_LANES_X86
