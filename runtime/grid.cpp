@@ -154,11 +154,12 @@ bool run_grid(const bc::Program& program, const GridOptions& opt, GridResult& re
         for (int tx = 0; tx < opt.width; tx += opt.tile_width) {
             int w = std::min(opt.tile_width, opt.width - tx);
             int h = std::min(opt.tile_height, opt.height - ty);
-            for (int j = 0; j < h; ++j)
-                for (int i = 0; i < w; ++i) {
-                    tile_u[static_cast<size_t>(j * w + i)] = static_cast<float>(tx + i) * su;
-                    tile_v[static_cast<size_t>(j * w + i)] = static_cast<float>(ty + j) * sv;
-                }
+            // u depends on the column only: one row of it, copied to every row; v is one value a row.
+            for (int i = 0; i < w; ++i) tile_u[static_cast<size_t>(i)] = static_cast<float>(tx + i) * su;
+            for (int j = 0; j < h; ++j) {
+                if (j > 0) std::copy_n(tile_u.data(), w, tile_u.data() + j * w);
+                std::fill_n(tile_v.data() + j * w, w, static_cast<float>(ty + j) * sv);
+            }
             bind_globals(plan, tile_u.data(), tile_v.data(), w * h);
             vm->clear_params();
             for (const auto& [name, values] : opt.params) {
@@ -181,8 +182,9 @@ bool run_grid(const bc::Program& program, const GridOptions& opt, GridResult& re
             if (!ran) return false;
             result.instructions += vm->executed();
             ++result.tiles;
-            result.output += vm->take_output();
-            for (auto& w : vm->take_warnings()) result.warnings.push_back(std::move(w));
+            if (vm->has_output()) result.output += vm->take_output();
+            if (vm->has_warnings())
+                for (auto& w : vm->take_warnings()) result.warnings.push_back(std::move(w));
             for (size_t k = 0; k < caps.size(); ++k) {
                 const Capture& c = caps[k];
                 const float* data = vm->reg_data(c.reg);

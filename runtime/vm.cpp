@@ -62,6 +62,9 @@ struct Vm::Impl {
     const float* deriv[4] = {};  // u, v, du, dv: what derivatives are taken against
     uint64_t budget = 50'000'000;
     uint64_t executed = 0;
+    // The frames' storage, lent to each run and taken back, so a varying `if` or loop does not
+    // allocate a vector per grid.
+    std::vector<vmi::Frame> frame_store;
     std::string out;
     std::vector<std::string> warnings;
     std::vector<std::string> warned;  // what has been warned about, so each is said once
@@ -486,6 +489,16 @@ void k_end(Exec&, const PInstr&) {}
 
 #define MORTAR_PREPARE(name) Kernel prepare_##name(const PInstr& in, RegKind k)
 MORTAR_PREPARE(MOV) { (void)in; (void)k; return &k_mov; }
+// A single float or triple moves through the lane loop of the identity, built per SIMD target, so
+// a uniform spread over a varying register (`Oi = 1`) and a varying copy run on whole registers;
+// arrays, matrices and strings keep k_mov.
+float copy_f(float a) { return a; }
+Vec3 copy_t(Vec3 a) { return a; }
+Kernel prepare_single_mov(const PInstr& in, const bc::Register& r) {
+    if (r.length == 1 && r.kind == RegKind::Float) return lanes<&copy_f>(in);
+    if (r.length == 1 && r.kind == RegKind::Triple) return lanes<&copy_t>(in);
+    return &k_mov;
+}
 MORTAR_PREPARE(F2T) { (void)k; return lanes<&f2t>(in); }
 MORTAR_PREPARE(F2M) { (void)k; return lanes<&f2m>(in); }
 MORTAR_PREPARE(MAKET) { (void)k; return lanes<&make_t>(in); }
@@ -672,6 +685,7 @@ bool Vm::Impl::prepare(std::string& error) {
 #undef MORTAR_OP
         default: break;
         }
+        if (in.op == Op::MOV) p.fn = prepare_single_mov(p, prog.regs[p.regs[0]]);
         if (in.op == Op::BRF && prog.regs[in.a].varying) {
             error = fmt::format("instruction {} (BRF) branches on a varying register", pc);
             return false;
@@ -788,6 +802,8 @@ uint64_t Vm::executed() const { return m_impl->executed; }
 std::vector<std::string> Vm::take_warnings() { return std::exchange(m_impl->warnings, {}); }
 
 std::string Vm::take_output() { return std::exchange(m_impl->out, std::string()); }
+bool Vm::has_output() const { return !m_impl->out.empty(); }
+bool Vm::has_warnings() const { return !m_impl->warnings.empty(); }
 
 float* Vm::reg_data(uint32_t id) { return id < m_impl->prog.regs.size() ? m_impl->reg(id) : nullptr; }
 
@@ -994,11 +1010,20 @@ bool Vm::run(int width, int height, std::string& error, const uint8_t* active, u
     x.width = width;
     x.height = height;
     x.seed = seed;
-    for (int i = 0; i < x.n; ++i) x.mask[i] = active ? (active[i] ? 1 : 0) : 1;
-    x.recount();
-    if (!profiling) return vm.run_loop<false>(x, error);
-    const bool ok = vm.run_loop<true>(x, error);
-    vm.finish_profiled_run(start_cpu, start_read);
+    if (active) {
+        for (int i = 0; i < x.n; ++i) x.mask[i] = active[i] ? 1 : 0;
+        x.recount();
+    } else {
+        // The usual case, a whole grid: no per-lane test, no count.
+        std::memset(x.mask, 1, static_cast<size_t>(x.n));
+        x.count = x.n;
+        x.full = true;
+    }
+    x.frames = std::move(vm.frame_store);
+    x.frames.clear();
+    const bool ok = profiling ? vm.run_loop<true>(x, error) : vm.run_loop<false>(x, error);
+    vm.frame_store = std::move(x.frames);
+    if (profiling) vm.finish_profiled_run(start_cpu, start_read);
     return ok;
 }
 

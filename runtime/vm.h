@@ -262,6 +262,10 @@ public:
 
     /// What printf wrote during the last runs (cleared by take_output).
     std::string take_output();
+    /// Whether take_output or take_warnings has anything to give: a host that passes them on grid
+    /// by grid asks first, and a grid without printf or warnings pays for no string or vector.
+    bool has_output() const;
+    bool has_warnings() const;
 
     /// The storage of register `id` (tests and the disassembler's trace).
     float* reg_data(uint32_t id);
