@@ -162,6 +162,64 @@ surface t(varying float a = 0; varying float b = 0; varying float c = 0;
     }
 }
 
+// A uniform argument beside a varying one (pow(k, a), atan(a, k), ...): the loops that spread the
+// uniform over a run of lanes give the library's bits too, for uniforms that reach every special
+// case (signed zeros, +-1, whole and fractional, the limits, infinities, NaN), masked and not.
+TEST(LaneLoops, AUniformBesideAVaryingArgumentGivesTheLibrarysBitsOnEveryTarget) {
+    TargetScope restore;
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    const float uniforms[] = {0.0f, -0.0f, 1.0f, -1.0f, 2.0f, 0.5f, -2.5f, 3.0f, 1e-3f, 100.0f, 16777216.0f,
+                              std::numeric_limits<float>::max(), kInf, -kInf, std::numeric_limits<float>::quiet_NaN()};
+    const Case cases[] = {
+        {"pow(k, a)", [](float a, float k, float) { return rsl::pow(k, a); }},
+        {"pow(a, k)", [](float a, float k, float) { return rsl::pow(a, k); }},
+        {"atan(a, k)", [](float a, float k, float) { return rsl::atan(a, k); }},
+        {"atan(k, a)", [](float a, float k, float) { return rsl::atan(k, a); }},
+        {"log(a, k)", [](float a, float k, float) { return rsl::log(a, k); }},
+        {"log(k, a)", [](float a, float k, float) { return rsl::log(k, a); }},
+    };
+    const std::vector<float> A = operands(5), B = operands(6);
+    for (const Case& cs : cases) {
+        const std::string src = fmt::format(R"(
+surface t(varying float a = 0; varying float b = 0; uniform float k = 0;
+          output varying float r = 0; output varying float m = 0;) {{
+    r = {0};
+    m = b;
+    if (b > a) {{
+        m = {0};
+    }}
+}}
+)", cs.expr);
+        const mortar::bc::Program prog = compile(src);
+        for (const std::string& target : mortar::simd::available_targets()) {
+            std::string error;
+            ASSERT_TRUE(mortar::simd::use_target(target, error)) << error;
+            auto vm = mortar::Vm::create(prog, error);
+            ASSERT_TRUE(vm) << error;
+            for (float k : uniforms) {
+                for (auto [w, h] : {std::pair{16, 16}, std::pair{13, 11}}) {
+                    ASSERT_TRUE(vm->set_param("a", A.data(), A.size()));
+                    ASSERT_TRUE(vm->set_param("b", B.data(), B.size()));
+                    ASSERT_TRUE(vm->set_param("k", &k, 1));
+                    ASSERT_TRUE(vm->run(w, h, error)) << error;
+                    const float* r = vm->param("r");
+                    const float* m = vm->param("m");
+                    int wrong = 0;
+                    for (int i = 0; i < w * h; ++i) {
+                        const float a = A[static_cast<size_t>(i)], b = B[static_cast<size_t>(i)];
+                        const float want = cs.expected(a, k, 0.0f);
+                        const float want_m = b > a ? want : b;
+                        if ((bits(r[i]) != bits(want) || bits(m[i]) != bits(want_m)) && ++wrong <= 3)
+                            ADD_FAILURE() << cs.expr << " on " << target << " k=" << k << " (" << w << "x" << h << ") lane " << i
+                                          << ": a=" << a << " r=" << r[i] << " m=" << m[i] << " want " << want;
+                    }
+                    EXPECT_EQ(wrong, 0) << cs.expr << " on " << target << " k=" << k;
+                }
+            }
+        }
+    }
+}
+
 }  // namespace
 
 // The grid-wide derivative loops (runtime/grid_loops.inc): Du, Dv, Deriv, filterwidth, area and
