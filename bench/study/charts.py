@@ -15,6 +15,9 @@ RMSE_GOAL = 0.01  # "within 1% RMSE of the reference": linear values in [0, 1]
 ZERO_FLOOR = 1e-9  # where a difference of exactly 0 is drawn on a log axis
 SHADERS = ["brick", "brick_aa", "wood", "wood_trig", "wood_z", "wood_noise", "fractalsum", "marble"]
 OBJECTS = ["plane", "sphere"]
+# The shader as shipped, point-sampled: the supersampling series each other technique is weighed against.
+SHIPPED = ("supersampling", "float", "clamped")
+BANDLIMIT = "bandlimit"  # the shader compiled with --bandlimit: VM times only (it has no native twin)
 
 
 def number(s):
@@ -42,7 +45,7 @@ def series_key(r):
 def series_label(key):
     shader, technique, noise = key
     parts = [shader] if shader in ("brick", "brick_aa") else []
-    parts.append(technique)
+    parts.append("--bandlimit (VM only)" if technique == BANDLIMIT else technique)
     if noise != "-":
         parts.append(noise + " noise")
     return ", ".join(parts)
@@ -93,6 +96,12 @@ def interpolate_time(curve, error):
     return None, False
 
 
+def shipped_curve(rows, shader, obj):
+    """(VM time, RMSE) of the shader as shipped, point-sampled, over its sample counts."""
+    return [(r["vm_seconds"], r["rmse"]) for r in configs(rows, obj) if r["shader"] == shader
+            and r["technique"] in SHIPPED and r["noise"] in ("-", "gradient") and r["rmse"]]
+
+
 def summary(rows):
     lines = []
     add = lines.append
@@ -128,7 +137,7 @@ def summary(rows):
     add("")
     add("Analytic antialiasing (brick_aa) against supersampling (brick) at equal error:")
     for obj in OBJECTS:
-        brick = [(r["vm_seconds"], r["rmse"]) for r in configs(rows, obj) if r["shader"] == "brick" and r["rmse"]]
+        brick = shipped_curve(rows, "brick", obj)
         aa = sorted((r for r in configs(rows, obj) if r["shader"] == "brick_aa" and r["rmse"]), key=lambda r: r["spp"])
         for r in aa:
             t, extrapolated = interpolate_time(brick, r["rmse"])
@@ -138,6 +147,27 @@ def summary(rows):
                 continue
             add(f"  {obj}: brick_aa at {r['spp']} spp: RMSE {r['rmse']:.2e} in {r['vm_seconds']:.3f} s; brick needs "
                 f"{t:.3f} s{' (extrapolated)' if extrapolated else ''}: {t / r['vm_seconds']:.1f}x")
+    bl = [r for r in configs(rows) if r["technique"] == BANDLIMIT and r["rmse"]]
+    if bl:
+        add("")
+        add("--bandlimit against supersampling the shader as shipped at equal error (VM wall time):")
+    for shader in SHADERS:
+        for obj in OBJECTS:
+            curve = shipped_curve(rows, shader, obj)
+            for r in sorted((r for r in bl if r["shader"] == shader and r["object"] == obj), key=lambda r: r["spp"]):
+                head = (f"  {shader:<10} {obj:<6} bandlimit at {r['spp']} spp: RMSE {r['rmse']:.2e} in "
+                        f"{r['vm_seconds']:.3f} s; ")
+                if curve and r["rmse"] >= max(e for _, e in curve):
+                    t0, e0 = min(curve)
+                    add(head + f"supersampling at its fewest spp is as good ({e0:.2e} in {t0:.3f} s): "
+                        f"{t0 / r['vm_seconds']:.2f}x")
+                    continue
+                t, extrapolated = interpolate_time(curve, r["rmse"])
+                if t is None:
+                    add(head + "supersampling never gets that close")
+                    continue
+                add(head + f"supersampling needs {t:.3f} s{' (extrapolated)' if extrapolated else ''}: "
+                    f"{t / r['vm_seconds']:.1f}x")
     for study in ("resolution", "threads"):
         part = [r for r in rows if r["study"] == study]
         if not part:
@@ -202,8 +232,9 @@ def draw(rows, out):
                 by[series_key(r)].append(r)
             for key, rs in by.items():
                 rs.sort(key=lambda r: r["spp"])
-                ax.plot([r["vm_seconds"] for r in rs], [r["rmse"] for r in rs], "o-", color=style(key), ms=4, lw=1.2,
-                        label=series_label(key))
+                smooth = key[1] == BANDLIMIT
+                ax.plot([r["vm_seconds"] for r in rs], [r["rmse"] for r in rs], "D--" if smooth else "o-",
+                        color=style(key), ms=6 if smooth else 4, lw=1.6 if smooth else 1.2, label=series_label(key))
                 for r in rs:
                     ax.annotate(str(r["spp"]), (r["vm_seconds"], r["rmse"]), textcoords="offset points",
                                 xytext=(3, 3), fontsize=6.5, color=style(key))
@@ -224,14 +255,15 @@ def draw(rows, out):
             ax.grid(True, which="both", alpha=0.25)
             if pts:
                 ax.legend(fontsize=7, loc="best", framealpha=0.85)
-        fig.suptitle("Error against time through the VM (numbers: samples per pixel; dotted: RMSE 0.01; "
-                     "the front is over every configuration in the panel)", fontsize=10)
+        fig.suptitle("Error against time through the VM (numbers: samples per pixel; diamonds: --bandlimit; "
+                     "dotted: RMSE 0.01; the front is over every configuration in the panel)", fontsize=10)
         fig.tight_layout()
         save(fig, f"pareto_{name}")
 
     # Error against samples per pixel for brick and brick_aa: analytic filtering and supersampling
     # compose (each sample filters its own share of the pixel), so both fall without a floor.
-    conv = [r for r in configs(rows) if r["shader"] in ("brick", "brick_aa") and r["rmse"]]
+    conv = [r for r in configs(rows) if r["shader"] in ("brick", "brick_aa") and r["technique"] != BANDLIMIT
+            and r["rmse"]]
     if conv:
         fig, ax = plt.subplots(figsize=(7, 5))
         by = defaultdict(list)

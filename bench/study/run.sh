@@ -7,18 +7,22 @@
 #   bash bench/study/run.sh --smoke    one shader at 32x32, no charts, a few seconds (a ctest test)
 #
 # --study PATH uses an already built bench_study (no install, no build); --out DIR writes there
-# instead of docs/images/study (the smoke mode writes to a temporary folder by default).
+# instead of docs/images/study (the smoke mode writes to a temporary folder by default). Whatever
+# follows `--` goes to bench_study as it is (a part of the study: --shaders brick,brick_aa --runs 3
+# --phases configs; bench_study's usage lists them).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 
 smoke=0 study="" out=""
+passed=()
 while (($#)); do
     case "$1" in
+    --) shift; passed=("$@"); break ;;
     --smoke) smoke=1 ;;
     --study) study="${2:?--study needs a path}"; shift ;;
     --out) out="${2:?--out needs a folder}"; shift ;;
-    *) echo "usage: bench/study/run.sh [--smoke] [--study PATH] [--out DIR]" >&2; exit 2 ;;
+    *) echo "usage: bench/study/run.sh [--smoke] [--study PATH] [--out DIR] [-- bench_study options]" >&2; exit 2 ;;
     esac
     shift
 done
@@ -47,11 +51,14 @@ if ((smoke)); then
         out="$(mktemp -d)"
         trap 'rm -rf "$out"' EXIT
     fi
-    "$study" --smoke --out "$out"
+    "$study" --smoke --out "$out" "${passed[@]}"
     # Every configuration, reference and timing made it into the CSV.
     for kind in reference config resolution threads; do
         grep -q "^$kind," "$out/study.csv" || { echo "run.sh: no '$kind' rows in $out/study.csv" >&2; exit 1; }
     done
+    # The --bandlimit configurations: a VM time and an error, and no native time (no native twin).
+    grep -Eq '^config,[^,]*,[^,]*,bandlimit,([^,]*,){8}[0-9.e-]+,,' "$out/study.csv" ||
+        { echo "run.sh: no bandlimit row with a VM time and no native one in $out/study.csv" >&2; exit 1; }
     # The summary reads the CSV with the standard library only, so it runs without matplotlib.
     if [ -n "$python" ]; then "$python" "$here/charts.py" --summary-only "$out/study.csv" > /dev/null; fi
     echo "run.sh: the smoke study passed"
@@ -61,6 +68,6 @@ fi
 out="${out:-$root/docs/images/study}"
 start=$SECONDS
 mkdir -p "$out"
-"$study" --out "$out" 2>&1 | tee "$out/study.log"
+"$study" --out "$out" "${passed[@]}" 2>&1 | tee "$out/study.log"
 "$python" "$here/charts.py" "$out/study.csv" "$out"
 echo "run.sh: the study took $((SECONDS - start)) s; charts, study.csv and summary.txt are in $out"

@@ -38,6 +38,8 @@ struct Settings {
     // Fewer sample counts for clamping off (both objects), the other noise variants and the
     // double path (the plane only).
     std::vector<int> knob_spps = {1, 4, 16, 64};
+    // --bandlimit's configurations (every shader but brick_aa, both objects, the VM only).
+    std::vector<int> bandlimit_spps = {1, 4};
     // References: means of independent renders (different jitter seeds) of as many spp as the
     // most any configuration measured against them takes, at least ref_batches of them, doubled
     // until doubling changes no configuration's RMSE by ref_tolerance or more (or ref_max_spp).
@@ -57,19 +59,22 @@ bool has_octaves(const std::string& shader) { return shader == "fractalsum" || s
 // is its reference too.
 std::string reference_shader(const std::string& shader) { return shader == "brick_aa" ? "brick" : shader; }
 const char* object_name(render::Object o) { return o == render::Object::Plane ? "plane" : "sphere"; }
+// Every shader but brick_aa, which filters itself, also gets its --bandlimit version (issue 19).
+bool gets_bandlimit(const std::string& shader) { return shader != "brick_aa"; }
 constexpr render::Object kObjects[] = {render::Object::Plane, render::Object::Sphere};
 
 // --- rendering -----------------------------------------------------------------------------------
 
 struct Scene {
     std::map<std::string, bc::Program> programs;
+    std::map<std::string, bc::Program> bandlimited;  // the same shaders compiled with --bandlimit
     std::vector<render::ShaderInstance> lights;
 };
 
-bc::Program compile(const std::string& path) {
+bc::Program compile(const std::string& path, bool bandlimit = false) {
     FrontEnd fe;
     bc::Program p;
-    if (!fe.run_file(path, {}) || !fe.generate(p)) {
+    if (!fe.run_file(path, {}) || !fe.generate(p, true, bandlimit)) {
         std::fputs(fe.report().c_str(), stderr);
         std::exit(1);
     }
@@ -82,6 +87,8 @@ Scene make_scene(const Settings& s) {
     std::vector<std::string> names = s.shaders;
     names.insert(names.end(), s.resolution_shaders.begin(), s.resolution_shaders.end());
     for (const auto& name : names) scene.programs[name] = compile(dir + name + ".sl");
+    for (const auto& name : s.shaders)
+        if (gets_bandlimit(name)) scene.bandlimited[name] = compile(dir + name + ".sl", true);
     // slrender's default rig: ambient 0.2 and a distant key light from the upper left.
     render::ShaderInstance ambient{compile(dir + "ambientlight.sl"), {{"intensity", {0.2f}}}, {}};
     render::ShaderInstance key{compile(dir + "distantlight.sl"), {{"from", {-1, 1.5f, -2}}, {"to", {0, 0, 0}}}, {}};
@@ -96,6 +103,7 @@ struct Config {
     noise::Variant variant = noise::Variant::Gradient;
     bool clampoctaves = true;
     bool use_double = false;  // the native path only
+    bool bandlimit = false;   // the VM only: the shader compiled with --bandlimit has no native twin
     int spp = 1;
     int size = 256;
     int threads = 1;
@@ -134,7 +142,7 @@ Timing render_once(const Scene& scene, const Config& c, bool native, render::Ima
         no.use_double = c.use_double;
         ok = render::render_native(native::surface_for(c.shader, no), scene.lights, opt, img, stats, err);
     } else {
-        render::ShaderInstance surface{scene.programs.at(c.shader), {}, {}};
+        render::ShaderInstance surface{(c.bandlimit ? scene.bandlimited : scene.programs).at(c.shader), {}, {}};
         if (has_octaves(c.shader)) surface.params = {{"clampoctaves", {c.clampoctaves ? 1.0f : 0.0f}}};
         ok = render::render(surface, scene.lights, opt, img, stats, err);
     }
@@ -286,12 +294,17 @@ struct Technique {
     bool use_double = false;
     std::vector<int> spps;
     bool plane_only = false;
+    bool bandlimit = false;
 };
 
 std::vector<Technique> techniques_for(const std::string& shader, const Settings& s) {
     std::vector<Technique> out;
+    // --bandlimit at the sample counts where it competes (issue 19): gradient noise, octaves
+    // clamped as shipped, both objects, through the VM only.
+    const Technique bandlimited{"bandlimit", noise::Variant::Gradient, true, false, s.bandlimit_spps, false, true};
     if (!uses_noise(shader)) {
         out.push_back({shader == "brick_aa" ? "analytic AA" : "supersampling", noise::Variant::Gradient, true, false, s.spps});
+        if (gets_bandlimit(shader)) out.push_back(bandlimited);
         return out;
     }
     // The shader's defaults (gradient noise, octaves clamped) over every sample count; clamping
@@ -307,6 +320,7 @@ std::vector<Technique> techniques_for(const std::string& shader, const Settings&
         if (v != noise::Variant::Gradient && !s.smoke)
             out.push_back({has_octaves(shader) ? "clamped" : "float", v, true, false, s.knob_spps, true});
     out.push_back({has_octaves(shader) ? "clamped double" : "double", noise::Variant::Gradient, true, true, s.knob_spps, true});
+    out.push_back(bandlimited);
     return out;
 }
 
@@ -330,6 +344,7 @@ struct Job {
     std::string technique;
     Config c;
     bool vm_too = true;
+    bool native_too = true;  // false for --bandlimit, which has no native twin
     bool feeds = false;  // its later rounds render reference batches (see Study::plan)
     int group = -1;      // the reference it is measured against
     int runs = 0;
@@ -354,8 +369,8 @@ std::string describe(const Job& j) {
                                 uses_noise(c.shader) ? noise::variant_name(c.variant) : "", c.spp);
     if (j.study != "config") t += fmt::format(" {}x{} {} thr", c.size, c.size, c.threads);
     if (!j.vm.empty()) t += fmt::format("  VM {:7.3f} s", median(j.vm));
-    t += fmt::format("  native {:7.3f} s", median(j.native));
-    if (!j.vm.empty()) t += fmt::format("  x{:.2f}", median(j.vm) / median(j.native));
+    if (!j.native.empty()) t += fmt::format("  native {:7.3f} s", median(j.native));
+    if (!j.vm.empty() && !j.native.empty()) t += fmt::format("  x{:.2f}", median(j.vm) / median(j.native));
     return t;
 }
 
@@ -407,12 +422,14 @@ public:
                     j.vm_cpu.push_back(t.cpu);
                     j.vm_surface.push_back(t.surface);
                 }
-                Timing t = render_once(m_scene, c, true, img_native);
-                j.native.push_back(t.wall);
-                j.native_cpu.push_back(t.cpu);
-                j.native_surface.push_back(t.surface);
+                if (j.native_too) {
+                    Timing t = render_once(m_scene, c, true, img_native);
+                    j.native.push_back(t.wall);
+                    j.native_cpu.push_back(t.cpu);
+                    j.native_surface.push_back(t.surface);
+                }
                 j.load.push_back(std::atof(load_average().c_str()));
-                if (j.vm_too) j.vm_native = std::max(j.vm_native, compare(pixels(img_vm), pixels(img_native)).max);
+                if (j.vm_too && j.native_too) j.vm_native = std::max(j.vm_native, compare(pixels(img_vm), pixels(img_native)).max);
                 if (round == 0 && j.study == "config") j.image = pixels(j.vm_too ? img_vm : img_native);
                 if (j.feeds && round > 0) m_groups[static_cast<size_t>(j.group)].ref.batches.push_back(pixels(img_native));
                 if (round == 0) std::fprintf(stderr, "[%5.0f s] %s\n", seconds(), describe(j).c_str());
@@ -464,16 +481,18 @@ private:
                 j.c.variant = variant;
                 j.c.clampoctaves = t.clampoctaves;
                 j.c.use_double = t.use_double;
+                j.c.bandlimit = t.bandlimit;
                 j.c.spp = spp;
                 j.c.size = m_s.size;
                 j.c.threads = m_s.threads;
                 j.vm_too = !t.use_double;
+                j.native_too = !t.bandlimit;
                 j.runs = m_s.runs;
                 j.group = static_cast<int>(m_groups.size());
                 // A configuration that renders exactly what a reference batch renders (the
                 // reference's shader, in float, octaves unclamped, at the batch's spp) lends
                 // the renders of its later rounds to the reference: one render, two uses.
-                j.feeds = !fed && shader == ref_shader && !t.use_double && !(has_octaves(shader) && t.clampoctaves) &&
+                j.feeds = !fed && shader == ref_shader && !t.use_double && !t.bandlimit && !(has_octaves(shader) && t.clampoctaves) &&
                           spp == g.batch;
                 fed |= j.feeds;
                 g.jobs.push_back(m_jobs.size());
@@ -499,17 +518,19 @@ private:
         r.study = j.study;
         r.c = j.c;
         r.technique = j.technique;
-        r.runs = static_cast<int>(j.native.size());
-        r.native_s = median(j.native);
-        r.native_cpu_s = median(j.native_cpu);
-        r.native_surface_s = median(j.native_surface);
+        r.runs = static_cast<int>(std::max(j.native.size(), j.vm.size()));
         r.load = median(j.load);
+        if (j.native_too) {
+            r.native_s = median(j.native);
+            r.native_cpu_s = median(j.native_cpu);
+            r.native_surface_s = median(j.native_surface);
+        }
         if (j.vm_too) {
             r.vm_s = median(j.vm);
             r.vm_cpu_s = median(j.vm_cpu);
             r.vm_surface_s = median(j.vm_surface);
-            r.vm_native_diff = j.vm_native;
         }
+        if (j.vm_too && j.native_too) r.vm_native_diff = j.vm_native;
         return r;
     }
 
@@ -579,7 +600,7 @@ private:
             if (j.c.use_double)
                 for (size_t f : g.jobs) {
                     const Config& o = m_jobs[f].c;
-                    if (!o.use_double && o.shader == j.c.shader && o.spp == j.c.spp && o.clampoctaves == j.c.clampoctaves)
+                    if (!o.use_double && !o.bandlimit && o.shader == j.c.shader && o.spp == j.c.spp && o.clampoctaves == j.c.clampoctaves)
                         row.float_double_diff = compare(j.image, m_jobs[f].image).max;
                 }
             m_csv.add(row);
@@ -600,6 +621,7 @@ using mortar::bench::split;
 
 int usage() {
     std::fputs("usage: bench_study [--smoke] [--out DIR] [--runs N] [--threads N] [--shaders a,b,...]\n"
+               "                   [--bandlimit-spps 1,4]\n"
                "                   [--phases configs,resolution,threads]\n"
                "Writes DIR/study.csv (every measurement) and DIR/references/*.png; docs/study.md explains them.\n"
                "--smoke: one shader at 32x32, few samples, one run each: a quick check that the study works.\n",
@@ -637,6 +659,10 @@ int main(int argc, char** argv) {
         else if (a == "--runs") s.runs = std::atoi(next().c_str());
         else if (a == "--threads") s.threads = std::atoi(next().c_str());
         else if (a == "--shaders") s.shaders = split(next());
+        else if (a == "--bandlimit-spps") {
+            s.bandlimit_spps.clear();
+            for (const auto& n : split(next())) s.bandlimit_spps.push_back(std::atoi(n.c_str()));
+        }
         else if (a == "--phases") s.phases = split(next());
         else return usage();
     }
@@ -646,6 +672,11 @@ int main(int argc, char** argv) {
             return 2;
         }
     if (s.runs < 1 || s.threads < 1) return usage();
+    for (int spp : s.bandlimit_spps)
+        if (spp < 1) {
+            std::fprintf(stderr, "bench_study: --bandlimit-spps takes sample counts of 1 or more\n");
+            return 2;
+        }
     fs::create_directories(fs::path(s.out) / "references");
     Study study(s);
     std::fprintf(stderr, "study: starting (load average %s)\n", load_average().c_str());
