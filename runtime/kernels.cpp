@@ -780,6 +780,9 @@ template <Integral K> void k_light(Exec& x, const PInstr& in) {
         }
     }
     for (const LightValues& l : lights) {
+        // A null L is an ambient light, which only ambient() adds (light_lane's select would
+        // leave the sum as it is).
+        if (K != Integral::Ambient && !l.L) continue;
         const float* L = l.L ? l.L : kZeros;
         const float* Cl = l.Cl ? l.Cl : kZeros;
         if constexpr (K == Integral::Ambient) {

@@ -556,17 +556,22 @@ std::string Worker::run_lights() {
         std::string lerr;
         if (!lv.run(tw, th, lerr, hits.mask, seed)) return lerr;
         std::vector<float>& toward = light_L[k];
-        for (int c = 0; c < 3; ++c) {
-            float* t = toward.data() + c * N;
-            if (g.L) {
+        // A light whose L is zero at every lane (an ambient light) is handed on without one: each
+        // integral, illuminance and ambient() alike, treats a null L as it treats a zero one, and
+        // diffuse, specular and phong then skip it instead of working every term to discard it.
+        uint32_t directed = 0;
+        if (g.L) {
+            for (int c = 0; c < 3; ++c) {
+                float* t = toward.data() + c * N;
                 const float* L = g.L + c * N;
-                for (int l = 0; l < lanes; ++l) t[l] = -L[l];
-            } else {
-                std::fill_n(t, lanes, 0.0f);
+                for (int l = 0; l < lanes; ++l) {
+                    t[l] = -L[l];
+                    directed |= static_cast<uint32_t>(L[l] != 0.0f);
+                }
             }
         }
         const std::string* category = lv.param_string("__category");
-        surface_services.m_values.push_back(LightValues{toward.data(), g.Cl ? g.Cl : zeros.data(),
+        surface_services.m_values.push_back(LightValues{directed ? toward.data() : nullptr, g.Cl ? g.Cl : zeros.data(),
                                                         category ? std::string_view(*category) : std::string_view(), &lv});
     }
     return {};
