@@ -54,9 +54,9 @@ write_and_whole_ms() {
     done | python3 -c '
 import statistics, sys
 rows = [line.split() for line in sys.stdin if line.strip()]
-write = statistics.median(float(r[0]) for r in rows)
+written = statistics.median(float(r[0]) for r in rows)
 whole = statistics.median(float(r[2]) - float(r[1]) for r in rows)
-print("%.1f %.1f" % (1000 * write, 1000 * whole))'
+print("%.1f %.1f" % (1000 * written, 1000 * whole))'
 }
 
 bench() {  # name command...
