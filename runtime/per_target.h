@@ -8,6 +8,8 @@
 //   #define MORTAR_PER_TARGET_PREFIX lanes   // namespaces lanes_scalar, lanes_sse4, lanes_avx2, lanes_avx512
 //   #include "runtime/per_target.h"
 //
+// and a function that picks the machine's build ends with MORTAR_PER_TARGET_CALL(lanes, fn, args).
+//
 // It undefines those macros at its end, so it can be included again for another source. No include
 // guard, on purpose. The included files have no include guards and no includes of their own.
 #include "runtime/target_region.h"
@@ -19,6 +21,19 @@
 #ifndef MORTAR_PER_TARGET_NS
 #define MORTAR_PER_TARGET_NS2(PREFIX, SET) PREFIX##_##SET
 #define MORTAR_PER_TARGET_NS(PREFIX, SET) MORTAR_PER_TARGET_NS2(PREFIX, SET)
+// Returns fn(args...) from the build for the target the kernels use (simd_internal.h's
+// target_index()): the body of a function that dispatches to PREFIX_scalar::fn and the others.
+#ifdef MORTAR_LANES_X86
+#define MORTAR_PER_TARGET_CALL(PREFIX, fn, ...)                                   \
+    switch (::mortar::simd::target_index()) {                                   \
+    case 1: return MORTAR_PER_TARGET_NS(PREFIX, sse4)::fn(__VA_ARGS__);         \
+    case 2: return MORTAR_PER_TARGET_NS(PREFIX, avx2)::fn(__VA_ARGS__);         \
+    case 3: return MORTAR_PER_TARGET_NS(PREFIX, avx512)::fn(__VA_ARGS__);       \
+    default: return MORTAR_PER_TARGET_NS(PREFIX, scalar)::fn(__VA_ARGS__);      \
+    }
+#else
+#define MORTAR_PER_TARGET_CALL(PREFIX, fn, ...) return MORTAR_PER_TARGET_NS(PREFIX, scalar)::fn(__VA_ARGS__);
+#endif
 #endif
 
 namespace MORTAR_PER_TARGET_NS(MORTAR_PER_TARGET_PREFIX, scalar) {

@@ -9,35 +9,10 @@
 
 namespace mortar::render::stage {
 
-namespace coverage_scalar {
-#include "runtime/render/stages/coverage.inc"
-}  // namespace coverage_scalar
-#ifdef MORTAR_LANES_X86
-MORTAR_TARGET_BEGIN(MORTAR_SET_SSE4)
-namespace coverage_sse4 {
-#include "runtime/render/stages/coverage.inc"
-}  // namespace coverage_sse4
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX2)
-namespace coverage_avx2 {
-#include "runtime/render/stages/coverage.inc"
-}  // namespace coverage_avx2
-MORTAR_TARGET_END
-MORTAR_TARGET_BEGIN(MORTAR_SET_AVX512)
-namespace coverage_avx512 {
-#include "runtime/render/stages/coverage.inc"
-}  // namespace coverage_avx512
-MORTAR_TARGET_END
-#define MORTAR_COVERAGE(fn, ...)                              \
-    switch (simd::target_index()) {                           \
-    case 1: return coverage_sse4::fn(__VA_ARGS__);            \
-    case 2: return coverage_avx2::fn(__VA_ARGS__);            \
-    case 3: return coverage_avx512::fn(__VA_ARGS__);          \
-    default: return coverage_scalar::fn(__VA_ARGS__);         \
-    }
-#else
-#define MORTAR_COVERAGE(fn, ...) return coverage_scalar::fn(__VA_ARGS__);
-#endif
+#define MORTAR_PER_TARGET_FILE "runtime/render/stages/coverage.inc"
+#define MORTAR_PER_TARGET_PREFIX coverage
+#include "runtime/per_target.h"
+#define MORTAR_COVERAGE(fn, ...) MORTAR_PER_TARGET_CALL(coverage, fn, __VA_ARGS__)
 
 Outline make_outline(const RenderOptions& o, const View& v, const RayFrame& f) {
     Outline out;

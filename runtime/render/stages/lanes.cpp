@@ -21,17 +21,7 @@ namespace mortar::render::stage {
 #include "runtime/per_target.h"
 
 // The build of `fn` for the target the kernels use (simd.h).
-#ifdef MORTAR_LANES_X86
-#define MORTAR_STAGE(fn, ...)                                         \
-    switch (simd::target_index()) {                                   \
-    case 1: return lanes_sse4::fn(__VA_ARGS__);                       \
-    case 2: return lanes_avx2::fn(__VA_ARGS__);                       \
-    case 3: return lanes_avx512::fn(__VA_ARGS__);                     \
-    default: return lanes_scalar::fn(__VA_ARGS__);                    \
-    }
-#else
-#define MORTAR_STAGE(fn, ...) return lanes_scalar::fn(__VA_ARGS__);
-#endif
+#define MORTAR_STAGE(fn, ...) MORTAR_PER_TARGET_CALL(lanes, fn, __VA_ARGS__)
 
 void camera_rays(const RayFrame& f, int x0, int y0, int tw, int th, int sample, Rays& out) {
     MORTAR_STAGE(camera_rays, f, x0, y0, tw, th, sample, out)
