@@ -421,7 +421,9 @@ struct Worker {
     stage::Samples samples;
     stage::Film film;
     float behind[3][N];  // what each lane sees past the object
-    float cover[N];      // how much of each lane's cell the object covers
+    // How much of each lane's cell the object covers: set to 1 once a tile unless the coverage
+    // stage runs (RenderOptions::coverage), which writes it every grid.
+    float cover[N];
     std::vector<TextureLookup> sky_query;
     std::vector<int> sky_lanes;
     std::vector<float> sky_rgb = std::vector<float>(3 * N);
@@ -683,11 +685,14 @@ bool Worker::run_tile(int job) {
     th = std::min(o.height, cy0 + sh.core + sh.apron) - y0;
     lanes = tw * th;
     film.begin(cx0, cy0, cw, ch);
+    // Without an outline to cover, every cell is whole: cover stays 1 and no lane is blended.
+    const bool covering = sh.outline.kind != stage::Outline::Kind::None;
+    if (!covering) std::fill_n(cover, lanes, 1.0f);
     for (int sample = 0; sample < o.spp; ++sample) {
         if (o.cancel && o.cancel->load(std::memory_order_relaxed)) return sh.fail("cancelled");
         seed = static_cast<uint32_t>(tile * o.spp + sample);
         stage::camera_rays(sh.frame, x0, y0, tw, th, sample, rays);
-        stage::coverage(sh.outline, sh.frame, x0, y0, tw, sample, rays, cover);
+        if (covering) stage::coverage(sh.outline, sh.frame, x0, y0, tw, sample, rays, cover);
         stage::hit(sh.view, o.object, rays, hits);
         const bool any = hits.any;
         if (any) {
@@ -725,7 +730,7 @@ bool Worker::run_tile(int job) {
         }
         uint64_t shaded = 0, bad = 0;
         stage::composite(hits.mask, lanes, ci, oi, behind, samples, shaded, bad);
-        stage::blend_coverage(cover, lanes, behind, samples);
+        if (covering) stage::blend_coverage(cover, lanes, behind, samples);
         sh.samples += shaded;
         sh.nonfinite += bad;
         const float* aov = nullptr;
