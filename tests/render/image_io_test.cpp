@@ -374,7 +374,7 @@ std::map<std::string, std::vector<uint32_t>> exr_decode(const std::string& path)
     const int w = data.max.x - data.min.x + 1, h = data.max.y - data.min.y + 1;
     for (int c = 0; c < channels->num_channels; ++c)
         out[channels->entries[c].name.str].assign(static_cast<size_t>(w) * static_cast<size_t>(h), 0);
-    exr_decode_pipeline_t decoder = EXR_DECODE_PIPELINE_INITIALIZER;
+    exr_decode_pipeline_t decoder{};  // all zero, as EXR_DECODE_PIPELINE_INITIALIZER is (which clang flags for its missing fields)
     bool ok = true;
     for (int k = 0; k < count && ok; ++k) {
         exr_chunk_info_t info{};
