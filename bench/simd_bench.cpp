@@ -10,6 +10,7 @@
 
 #include "runtime/noise.h"
 #include "runtime/simd.h"
+#include "runtime/simd_noise.h"
 
 namespace {
 
@@ -28,12 +29,16 @@ std::vector<float> coords(int axis) {
     return v;
 }
 
+// `target` "avx512-gathers" is the avx512 target with its byte permutes off: what a machine with
+// AVX-512 but no VBMI runs.
 void BM_GradientSimd(benchmark::State& state, std::string target, int dims) {
     std::string error;
-    if (!mortar::simd::use_target(target, error)) {
+    const bool gathers = target == "avx512-gathers";
+    if (!mortar::simd::use_target(gathers ? "avx512" : target, error)) {
         state.SkipWithError(error.c_str());
         return;
     }
+    if (gathers) mortar::simd::use_byte_permutes(false);
     std::vector<float> axes[4] = {coords(0), coords(1), coords(2), coords(3)};
     mortar::simd::Coords at;
     for (int k = 0; k < dims; ++k) {
@@ -49,6 +54,7 @@ void BM_GradientSimd(benchmark::State& state, std::string target, int dims) {
     state.SetItemsProcessed(static_cast<int64_t>(state.iterations()) * kLanes);
     per_point(state);
     mortar::simd::use_target("best", error);
+    mortar::simd::use_byte_permutes(mortar::simd::byte_permutes_available());
 }
 
 template <int D> void BM_GradientScalarLibrary(benchmark::State& state) {
@@ -129,7 +135,9 @@ template <int D> void BM_FamilyLibrary(benchmark::State& state, NoiseKind kind, 
 }  // namespace
 
 int main(int argc, char** argv) {
-    for (const std::string& target : mortar::simd::available_targets())
+    std::vector<std::string> targets = mortar::simd::available_targets();
+    if (mortar::simd::byte_permutes_available()) targets.push_back("avx512-gathers");
+    for (const std::string& target : targets)
         for (int dims = 1; dims <= 4; ++dims)
             benchmark::RegisterBenchmark(("gradient" + std::to_string(dims) + "d/" + target).c_str(), BM_GradientSimd, target, dims);
     benchmark::RegisterBenchmark("gradient1d/library", BM_GradientScalarLibrary<1>);

@@ -21,6 +21,20 @@
 #include "runtime/noise.h"
 #include "runtime/simd.h"
 #include "runtime/simd_internal.h"
+#include "runtime/simd_noise.h"
+
+#ifndef MORTAR_SIMD_NOISE_DETAIL
+#define MORTAR_SIMD_NOISE_DETAIL
+namespace mortar::simd::detail {
+/// perm[i] | perm[i + 1] << 16 for i in 0..511 (noise::lattice().perm, doubled; entry 511's
+/// neighbour is entry 0, which no lookup reaches).
+const int32_t* perm_pairs() noexcept;
+/// The permutation's 256 entries as bytes, 64-byte aligned.
+const uint8_t* perm_bytes() noexcept;
+/// Whether the avx512 target reads the permutation with byte permutes (use_byte_permutes).
+bool byte_permutes_on() noexcept;
+}  // namespace mortar::simd::detail
+#endif
 
 HWY_BEFORE_NAMESPACE();
 namespace mortar::simd::HWY_NAMESPACE {
@@ -40,28 +54,42 @@ HWY_INLINE VF omega(DF d, VF t) {
 
 // One axis of a cell: x made finite (NaN and infinities count as 0), its lattice floor, the
 // table index of that plane (the lattice wraps every 256).
-//  - floor: below 2^23 through int32 truncation (exact); above, every float is whole already.
-//    This is the scalar lattice_floor's result, with its sign of zero (floor(-0) is +0 there).
+//  - floor: the scalar lattice_floor's result, with its sign of zero (floor(-0) is +0 there). On
+//    x86 the rounding instruction's floor, which is exact for every float, plus 0 (which makes -0
+//    +0 and changes nothing else); elsewhere (the portable target) through int32 truncation below 2^23,
+//    and above it every float is whole already.
 //  - index: the low 8 bits of the whole number. Below 2^31 an int32's; at or above 2^31 a float
-//    is a multiple of 2^8, so 0, which is what the scalar int64 and fmod paths give as well.
+//    is a multiple of 2^8, so 0, which is what the scalar int64 and fmod paths give as well (x86's
+//    truncation gives 0x80000000 out of range, whose low 8 bits are that 0).
 struct Axis {
     VF frac;
     VI lo;
 };
 HWY_INLINE Axis axis(DF d, DI di, VF x) {
     x = hn::IfThenElseZero(hn::IsFinite(x), x);
+    const VI mask255 = hn::Set(di, 255);
+    Axis a;
+#if HWY_TARGET != HWY_SSE4 && HWY_TARGET != HWY_AVX2 && HWY_TARGET != HWY_AVX3
     const auto small = hn::Lt(hn::Abs(x), hn::Set(d, 8388608.0f));  // 2^23
     VF t = hn::ConvertTo(d, hn::ConvertTo(di, hn::IfThenElseZero(small, x)));
     t = hn::Sub(t, hn::IfThenElseZero(hn::Gt(t, x), hn::Set(d, 1.0f)));
     const VF b = hn::IfThenElse(small, t, x);
     const auto in_int = hn::Lt(hn::Abs(b), hn::Set(d, 2147483648.0f));  // 2^31
-    const VI mask255 = hn::Set(di, 255);
-    Axis a;
     a.lo = hn::And(hn::ConvertTo(di, hn::IfThenElseZero(in_int, b)), mask255);
+#else
+    const VF b = hn::Add(hn::Floor(x), hn::Zero(d));
+#if HWY_TARGET == HWY_AVX3
+    const VI whole = VI{_mm512_cvttps_epi32(b.raw)};
+#elif HWY_TARGET == HWY_AVX2
+    const VI whole = VI{_mm256_cvttps_epi32(b.raw)};
+#else
+    const VI whole = VI{_mm_cvttps_epi32(b.raw)};
+#endif
+    a.lo = hn::And(whole, mask255);
+#endif
     a.frac = hn::Sub(x, b);
     return a;
 }
-
 #if HWY_TARGET != HWY_SCALAR
 // Four vectors whose 128-bit block j holds the 4-float gradient row of lane 4j + 0, 1, 2, 3 (one
 // vector each) into D vectors of one component, lanes in order.
@@ -137,64 +165,130 @@ template <int D> HWY_INLINE void fetch_gradient_pair(DF d, const float* grad, co
 #endif
 }
 
-// Signed gradient noise of D dimensions at the points x[0..D-1].
-template <int D> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const noise::Lattice& t) {
-    Axis ax[D];
-    VF off[D][2], w[D][2];
-    for (int k = 0; k < D; ++k) {
-        ax[k] = axis(d, di, x[k]);
-        off[k][0] = ax[k].frac;
-        off[k][1] = hn::Sub(ax[k].frac, hn::Set(d, 1.0f));
-        w[k][0] = omega(d, off[k][0]);
-        w[k][1] = omega(d, off[k][1]);
+// The permutation read a vector of indices at a time: perm[i] for table indices i in 0..511 (the
+// doubled table), and the neighbouring pair perm[i], perm[i + 1] that a corner and its neighbour
+// along an axis hash through.
+//  - PermGathers: gathers. A pair is one gather from a table that packs perm[i] and perm[i + 1]
+//    into one int32 (16 bits each), so a tree level costs half the gathers of reading one by one.
+//  - PermBytes (the avx512 target, where the CPU has AVX-512 VBMI): the 256 entries held as bytes
+//    in four registers and read with byte permutes, no memory access at all. Byte 0 of each int32
+//    lane is its index modulo 256, which is the doubled table's entry; vpermi2b picks from 128
+//    bytes by the low 7 bits, and bit 7 chooses between the two halves.
+struct PermGathers {
+    const int32_t* perm;
+    const int32_t* pairs;
+    HWY_INLINE VI one(DI di, VI i) const { return hn::GatherIndex(di, perm, i); }
+    HWY_INLINE void two(DI di, VI i, VI& first, VI& second) const {
+        const VI v = hn::GatherIndex(di, pairs, i);
+        first = hn::And(v, hn::Set(di, 0xFFFF));
+        second = hn::ShiftRight<16>(v);
     }
+};
+
+#if HWY_TARGET == HWY_AVX3
+struct PermBytes {
+    __m512i q[4];  // entries 64j .. 64j + 63 in q[j]
+    explicit PermBytes(const uint8_t* bytes) {
+        for (int j = 0; j < 4; ++j) q[j] = _mm512_load_si512(bytes + 64 * j);
+    }
+    HWY_INLINE VI one(DI, VI i) const {
+        // The instruction is written out because the avx512 target is compiled without VBMI (it
+        // must run where there is none); this runs only where the CPU has it.
+        __m512i low = i.raw, high = i.raw;
+        asm("vpermi2b %2, %1, %0" : "+v"(low) : "v"(q[0]), "v"(q[1]));
+        asm("vpermi2b %2, %1, %0" : "+v"(high) : "v"(q[2]), "v"(q[3]));
+        const __m512i r = _mm512_mask_blend_epi8(_mm512_movepi8_mask(i.raw), low, high);
+        return VI{_mm512_and_si512(r, _mm512_set1_epi32(255))};
+    }
+    HWY_INLINE void two(DI di, VI i, VI& first, VI& second) const {
+        first = one(di, i);
+        second = one(di, hn::Add(i, hn::Set(di, 1)));
+    }
+};
+#endif
+
+// The sum over a cell's 2^D corners (noise.cpp's gradient_t from its corner hashes on), given
+// each axis' near and far table index, offsets and weights. Plain (kWrapped false): the far index
+// is the near one + 1, not wrapped, so each tree level reads its pairs of neighbours at once and
+// corners 2j and 2j + 1 (which differ on axis 0 only) have neighbouring gradient rows (i0 + h and
+// i0 + 1 + h) that one load fetches. Periodic (kWrapped): the far index is its own, read alone.
+// Both tables are doubled (512 entries), so entry 256 + j is entry j, which is what a wrapped
+// index would read.
+template <int D, bool kWrapped, class Perm>
+HWY_INLINE VF gradient_sum(DF d, DI di, const Perm& perm, const float* grad, const VI (*idx)[2], const VF (*off)[2], const VF (*w)[2]) {
     // The corner hashes perm[i0 + perm[i1 + perm[i2 ...]]], the last axis innermost, as a tree
-    // down to axis 1 (noise.cpp's corner_hashes), one gather per table read; axis 0's lookup is
-    // fused with the gradient's. The far index is lo + 1, not wrapped: both tables are doubled
-    // (512 entries), so entry 256 + j is entry j, which is what the wrapped index would read.
-    // The row offsets are stored before any row is fetched: fetching right after the store
-    // stalls on store forwarding.
+    // down to axis 1 (noise.cpp's corner_hashes); axis 0's lookup is fused with the gradient's.
     constexpr int kHigh = 1 << (D - 1);
     VI h[kHigh];
     h[0] = hn::Zero(di);
     int count = 1;
     for (int k = D - 1; k >= 1; --k) {
-        const VI lo = ax[k].lo, hi = hn::Add(ax[k].lo, hn::Set(di, 1));
         for (int c = count - 1; c >= 0; --c) {
             const VI hc = h[c];
-            h[2 * c + 1] = hn::GatherIndex(di, t.perm, hn::Add(hi, hc));
-            h[2 * c] = hn::GatherIndex(di, t.perm, hn::Add(lo, hc));
+            if constexpr (kWrapped) {
+                h[2 * c + 1] = perm.one(di, hn::Add(idx[k][1], hc));
+                h[2 * c] = perm.one(di, hn::Add(idx[k][0], hc));
+            } else {
+                perm.two(di, hn::Add(idx[k][0], hc), h[2 * c], h[2 * c + 1]);
+            }
         }
         count *= 2;
     }
+    // The corners' weights w0 w1 ... in the scalar order (1 * w0 is w0 exactly), each product of
+    // the first k axes shared by the corners that agree on them.
+    VF weight[1 << D];
+    weight[0] = w[0][0];
+    weight[1] = w[0][1];
+    for (int k = 1; k < D; ++k)
+        for (int c = (1 << k) - 1; c >= 0; --c) {
+            weight[c + (1 << k)] = hn::Mul(weight[c], w[k][1]);
+            weight[c] = hn::Mul(weight[c], w[k][0]);
+        }
+    // The row offsets are stored before any row is fetched: fetching right after the store
+    // stalls on store forwarding.
     constexpr size_t kMax = HWY_MAX_BYTES / sizeof(float);
-    // Corners 2j and 2j + 1 differ on axis 0 only, so their rows are neighbours in the table
-    // (i0 + h and i0 + 1 + h): one stored offset serves both.
-    HWY_ALIGN int32_t rows[kHigh][kMax];
-    for (int high = 0; high < kHigh; ++high) hn::Store(hn::ShiftLeft<2>(hn::Add(ax[0].lo, h[high])), di, rows[high]);
-    const float* grad = t.grad_of_perm[D - 1];
+    constexpr int kRows = kWrapped ? 2 : 1;
+    HWY_ALIGN int32_t rows[kHigh][kRows][kMax];
+    for (int high = 0; high < kHigh; ++high)
+        for (int r = 0; r < kRows; ++r) hn::Store(hn::ShiftLeft<2>(hn::Add(idx[0][r], h[high])), di, rows[high][r]);
     VF sum = hn::Zero(d);
     for (int high = 0; high < kHigh; ++high) {
         VF g[2][D];
-        fetch_gradient_pair<D>(d, grad, rows[high], g[0], g[1]);
+        if constexpr (kWrapped) {
+            fetch_gradients<D>(d, grad, rows[high][0], g[0]);
+            fetch_gradients<D>(d, grad, rows[high][1], g[1]);
+        } else {
+            fetch_gradient_pair<D>(d, grad, rows[high][0], g[0], g[1]);
+        }
         for (int bit0 = 0; bit0 < 2; ++bit0) {
             const int c = 2 * high + bit0;  // corner c has bit k set when it is the far end on axis k
-            VF weight = hn::Set(d, 1.0f), dot = hn::Zero(d);
-            for (int k = 0; k < D; ++k) {
-                const int b = (c >> k) & 1;
-                weight = hn::Mul(weight, w[k][b]);
-                dot = hn::Add(dot, hn::Mul(g[bit0][k], off[k][b]));
-            }
-            sum = hn::Add(sum, hn::Mul(weight, dot));
+            VF dot = hn::Zero(d);
+            for (int k = 0; k < D; ++k) dot = hn::Add(dot, hn::Mul(g[bit0][k], off[k][(c >> k) & 1]));
+            sum = hn::Add(sum, hn::Mul(weight[c], dot));
         }
     }
     return sum;
 }
 
-template <int D> void gradient_lanes(const Coords& at, int n, bool unit, float* out) {
+// Signed gradient noise of D dimensions at the points x[0..D-1].
+template <int D, class Perm> HWY_INLINE VF gradient(DF d, DI di, const VF* x, const Perm& perm, const float* grad) {
+    VI idx[D][2];
+    VF off[D][2], w[D][2];
+    for (int k = 0; k < D; ++k) {
+        const Axis ax = axis(d, di, x[k]);
+        idx[k][0] = ax.lo;
+        off[k][0] = ax.frac;
+        off[k][1] = hn::Sub(ax.frac, hn::Set(d, 1.0f));
+        w[k][0] = omega(d, off[k][0]);
+        w[k][1] = omega(d, off[k][1]);
+    }
+    return gradient_sum<D, false>(d, di, perm, grad, idx, off, w);
+}
+
+template <int D, class Perm> HWY_INLINE void gradient_run(const Coords& at, int n, bool unit, float* out, const Perm& perm) {
     const DF d;
     const DI di;
-    const noise::Lattice& t = noise::lattice();
+    const float* grad = noise::lattice().grad_of_perm[D - 1];
     const int L = static_cast<int>(hn::Lanes(d));
     auto finish = [&](VF s) {
         if (!unit) return s;
@@ -209,7 +303,7 @@ template <int D> void gradient_lanes(const Coords& at, int n, bool unit, float* 
     for (; i + L <= n; i += L) {
         VF x[D];
         for (int k = 0; k < D; ++k) x[k] = coord(k, at.varying[k] ? at.p[k] + i : nullptr);
-        hn::StoreU(finish(gradient<D>(d, di, x, t)), d, out + i);
+        hn::StoreU(finish(gradient<D>(d, di, x, perm, grad)), d, out + i);
     }
     if (i < n) {
         // The last, partial vector through a padded copy, so nothing past lane n is read or written.
@@ -223,9 +317,19 @@ template <int D> void gradient_lanes(const Coords& at, int n, bool unit, float* 
             if (at.varying[k]) std::memcpy(in[k], at.p[k] + i, static_cast<size_t>(rest) * sizeof(float));
             x[k] = coord(k, at.varying[k] ? in[k] : nullptr);
         }
-        hn::Store(finish(gradient<D>(d, di, x, t)), d, res);
+        hn::Store(finish(gradient<D>(d, di, x, perm, grad)), d, res);
         std::memcpy(out + i, res, static_cast<size_t>(rest) * sizeof(float));
     }
+}
+
+template <int D> void gradient_lanes(const Coords& at, int n, bool unit, float* out) {
+#if HWY_TARGET == HWY_AVX3
+    if (detail::byte_permutes_on()) {
+        gradient_run<D>(at, n, unit, out, PermBytes(detail::perm_bytes()));
+        return;
+    }
+#endif
+    gradient_run<D>(at, n, unit, out, PermGathers{noise::lattice().perm, detail::perm_pairs()});
 }
 
 void GradientNoise(int dims, const Coords& at, int n, bool unit, float* out) {
@@ -295,9 +399,9 @@ HWY_INLINE hn::Mask<DF> bit_set(DF d, DI di, VI h, int bit) {
 }
 HWY_INLINE VF negate_if(hn::Mask<DF> m, VF v) { return hn::IfThenElse(m, hn::Neg(v), v); }
 
-// Periodic gradient noise: gradient_t with cell_ends' periodic indices. The far index is wrapped
-// here, so the two corners along axis 0 are not neighbouring rows; each corner's gradient is
-// gathered component by component.
+// Periodic gradient noise: gradient_t with cell_ends' periodic indices, through the plain
+// noise's corner sum. The far index is wrapped here, so it is read on its own, and the two
+// corners along axis 0 are not neighbouring rows: each corner's row is fetched alone.
 template <int D> HWY_INLINE VF gradient_periodic(DF d, DI di, const VF* x, const VF* period, const noise::Lattice& t) {
     VI idx[D][2];
     VF off[D][2], w[D][2];
@@ -308,31 +412,7 @@ template <int D> HWY_INLINE VF gradient_periodic(DF d, DI di, const VF* x, const
         w[k][0] = omega(d, off[k][0]);
         w[k][1] = omega(d, off[k][1]);
     }
-    constexpr int kHigh = 1 << (D - 1);
-    VI h[kHigh];
-    h[0] = hn::Zero(di);
-    int count = 1;
-    for (int k = D - 1; k >= 1; --k) {
-        for (int c = count - 1; c >= 0; --c) {
-            const VI hc = h[c];
-            h[2 * c + 1] = hn::GatherIndex(di, t.perm, hn::Add(idx[k][1], hc));
-            h[2 * c] = hn::GatherIndex(di, t.perm, hn::Add(idx[k][0], hc));
-        }
-        count *= 2;
-    }
-    const float* grad = t.grad_of_perm[D - 1];
-    VF sum = hn::Zero(d);
-    for (int c = 0; c < (1 << D); ++c) {
-        const VI row = hn::ShiftLeft<2>(hn::Add(idx[0][c & 1], h[c >> 1]));
-        VF weight = hn::Set(d, 1.0f), dot = hn::Zero(d);
-        for (int k = 0; k < D; ++k) {
-            const int b = (c >> k) & 1;
-            weight = hn::Mul(weight, w[k][b]);
-            dot = hn::Add(dot, hn::Mul(hn::GatherIndex(d, grad + k, row), off[k][b]));
-        }
-        sum = hn::Add(sum, hn::Mul(weight, dot));
-    }
-    return sum;
+    return gradient_sum<D, true>(d, di, PermGathers{t.perm, detail::perm_pairs()}, t.grad_of_perm[D - 1], idx, off, w);
 }
 
 // Catmull-Rom between v1 and v2, in noise.cpp's order of operations.
@@ -671,7 +751,60 @@ void LatticeNoise(NoiseKind kind, int dims, const Coords& at, int n, bool unit, 
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#include <atomic>
+
 namespace mortar::simd {
+
+namespace detail {
+
+const int32_t* perm_pairs() noexcept {
+    static const struct Pairs {
+        int32_t v[512];
+        Pairs() {
+            const int32_t* perm = noise::lattice().perm;
+            for (int i = 0; i < 512; ++i) v[i] = perm[i] | (perm[(i + 1) & 511] << 16);
+        }
+    } pairs;
+    return pairs.v;
+}
+
+const uint8_t* perm_bytes() noexcept {
+    static const struct Bytes {
+        alignas(64) uint8_t v[256];
+        Bytes() {
+            const int32_t* perm = noise::lattice().perm;
+            for (int i = 0; i < 256; ++i) v[i] = static_cast<uint8_t>(perm[i]);
+        }
+    } bytes;
+    return bytes.v;
+}
+
+namespace {
+std::atomic<bool>& byte_permutes_flag() {
+    static std::atomic<bool> on{byte_permutes_available()};
+    return on;
+}
+}  // namespace
+
+bool byte_permutes_on() noexcept { return byte_permutes_flag().load(std::memory_order_relaxed); }
+
+}  // namespace detail
+
+bool byte_permutes_available() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+    return __builtin_cpu_supports("avx512vbmi");
+#else
+    return false;
+#endif
+}
+
+bool use_byte_permutes(bool on) noexcept {
+    if (on && !byte_permutes_available()) return false;
+    detail::byte_permutes_flag().store(on, std::memory_order_relaxed);
+    return true;
+}
+
+bool byte_permutes_in_use() noexcept { return detail::byte_permutes_on(); }
 
 void gradient_noise(int dims, const Coords& at, int n, bool unit, float* out) {
     using Fn = void (*)(int, const Coords&, int, bool, float*);
