@@ -54,10 +54,11 @@ HWY_INLINE VF omega(DF d, VF t) {
 
 // One axis of a cell: x made finite (NaN and infinities count as 0), its lattice floor, the
 // table index of that plane (the lattice wraps every 256).
-//  - floor: the scalar lattice_floor's result, with its sign of zero (floor(-0) is +0 there). On
-//    x86 the rounding instruction's floor, which is exact for every float, plus 0 (which makes -0
-//    +0 and changes nothing else); elsewhere (the portable target) through int32 truncation below 2^23,
-//    and above it every float is whole already.
+//  - floor: the scalar lattice_floor's result. On x86 the rounding instruction's floor, exact for
+//    every float; it keeps -0 where lattice_floor gives +0, which only flips the sign of a zero
+//    fraction, and no result can see that: the weights take |t|, and each dot product starts
+//    from +0, to which a signed zero adds nothing. Elsewhere (the portable target) through int32
+//    truncation below 2^23; above it every float is whole already.
 //  - index: the low 8 bits of the whole number. Below 2^31 an int32's; at or above 2^31 a float
 //    is a multiple of 2^8, so 0, which is what the scalar int64 and fmod paths give as well (x86's
 //    truncation gives 0x80000000 out of range, whose low 8 bits are that 0).
@@ -77,7 +78,7 @@ HWY_INLINE Axis axis(DF d, DI di, VF x) {
     const auto in_int = hn::Lt(hn::Abs(b), hn::Set(d, 2147483648.0f));  // 2^31
     a.lo = hn::And(hn::ConvertTo(di, hn::IfThenElseZero(in_int, b)), mask255);
 #else
-    const VF b = hn::Add(hn::Floor(x), hn::Zero(d));
+    const VF b = hn::Floor(x);
 #if HWY_TARGET == HWY_AVX3
     const VI whole = VI{_mm512_cvttps_epi32(b.raw)};
 #elif HWY_TARGET == HWY_AVX2

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -18,6 +19,7 @@
 #include "runtime/grid.h"
 #include "runtime/noise.h"
 #include "runtime/simd.h"
+#include "runtime/simd_noise.h"
 #include "tests/runtime/simd_test_util.h"
 
 namespace {
@@ -208,6 +210,98 @@ float family_scalar(mortar::simd::NoiseKind kind, int dims, const Coords& at, in
     default: s = family_reference<4>(kind, p, per); break;
     }
     return unit && kind != mortar::simd::NoiseKind::Cell ? mortar::noise::to_unit(s) : s;
+}
+
+// Coordinates at the edges of the gradient noise's vector paths: lattice planes (fraction 0, where
+// floor must not step down) and their float neighbours, -0, the cells whose corners straddle the
+// table's period (255, 256, 511, 512 and their negatives), the edge of float's fractions (2^23)
+// and of int32 (2^31, beyond which the index is 0), huge values and non-finite ones, then a dense
+// run over [-600, 600) that reaches every table entry the hash tree can index.
+std::vector<float> lattice_edge_coordinates(uint32_t seed) {
+    std::vector<float> v;
+    for (float w : {0.0f, 1.0f, 2.0f, 254.0f, 255.0f, 256.0f, 257.0f, 510.0f, 511.0f, 512.0f, 513.0f, 1023.0f, 65535.0f,
+                    65536.0f, 8388607.0f, 8388608.0f, 16777216.0f, 2147483520.0f, 2147483648.0f, 4294967296.0f, 1e20f}) {
+        for (float s : {w, -w}) {
+            v.push_back(s);
+            v.push_back(std::nextafter(s, -std::numeric_limits<float>::infinity()));
+            v.push_back(std::nextafter(s, std::numeric_limits<float>::infinity()));
+            v.push_back(s + 0.5f);
+        }
+    }
+    for (float s : {-0.0f, std::numeric_limits<float>::denorm_min(), -std::numeric_limits<float>::denorm_min(),
+                    std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(), std::numeric_limits<float>::infinity(),
+                    -std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN(),
+                    -std::numeric_limits<float>::quiet_NaN()})
+        v.push_back(s);
+    for (int i = 0; i < 4800; ++i) v.push_back(-600.0f + 0.25f * static_cast<float>(i) + 0.0625f);
+    std::mt19937 rng(seed);
+    std::shuffle(v.begin(), v.end(), rng);
+    return v;
+}
+
+// Restores the byte permutes to their default when a test that switches them leaves.
+struct BytePermutesScope {
+    ~BytePermutesScope() { mortar::simd::use_byte_permutes(mortar::simd::byte_permutes_available()); }
+};
+
+// The avx512 target reads the permutation with byte permutes where the CPU has AVX-512 VBMI and
+// with gathers of packed neighbour pairs where it has not; both, and every other target, give
+// the scalar library's bits, plain and periodic.
+TEST(Simd, GradientNoiseGivesTheScalarBitsWithBytePermutesAndWithGathers) {
+    using mortar::simd::NoiseKind;
+    TargetScope restore;
+    BytePermutesScope restore_permutes;
+    const bool vbmi = mortar::simd::byte_permutes_available();
+    EXPECT_EQ(mortar::simd::use_byte_permutes(true), vbmi);
+    EXPECT_EQ(mortar::simd::byte_permutes_in_use(), vbmi);
+    EXPECT_TRUE(mortar::simd::use_byte_permutes(false));
+    EXPECT_FALSE(mortar::simd::byte_permutes_in_use());
+    std::vector<float> axis[4];
+    for (int k = 0; k < 4; ++k) axis[k] = lattice_edge_coordinates(5u + static_cast<uint32_t>(k));
+    const int n = static_cast<int>(axis[0].size());
+    const float period_values[4] = {5.0f, 256.0f, 1.0f, 7.0f};
+    std::vector<float> out(static_cast<size_t>(n));
+    int runs = 0, permuted_runs = 0;
+    for (const std::string& target : mortar::simd::available_targets()) {
+        std::string error;
+        ASSERT_TRUE(mortar::simd::use_target(target, error)) << error;
+        for (bool permutes : {false, true}) {
+            if (permutes && !vbmi) continue;
+            ASSERT_TRUE(mortar::simd::use_byte_permutes(permutes));
+            ++runs;
+            if (permutes && target == "avx512") ++permuted_runs;
+            for (int dims = 1; dims <= 4; ++dims) {
+                for (bool periodic : {false, true}) {
+                    Coords at;
+                    at.add_offset = false;
+                    for (int k = 0; k < dims; ++k) {
+                        at.p[k] = axis[k].data();
+                        at.varying[k] = true;
+                        if (periodic) at.period[k] = &period_values[k];
+                    }
+                    std::fill(out.begin(), out.end(), -7.0f);
+                    if (periodic) mortar::simd::lattice_noise(NoiseKind::Gradient, dims, at, n, false, out.data());
+                    else mortar::simd::gradient_noise(dims, at, n, false, out.data());
+                    int wrong = 0;
+                    for (int i = 0; i < n; ++i) {
+                        const float want = family_scalar(NoiseKind::Gradient, dims, at, i, false);
+                        if (bits(out[static_cast<size_t>(i)]) != bits(want) && wrong++ < 3) {
+                            ADD_FAILURE() << fmt::format("{} permutes={} D={} periodic={} lane {} at {:a}: got {:a}, want {:a}", target,
+                                                         permutes, dims, periodic, i, axis[0][static_cast<size_t>(i)],
+                                                         out[static_cast<size_t>(i)], want);
+                        }
+                    }
+                    EXPECT_EQ(wrong, 0) << target << " permutes=" << permutes << " D=" << dims << " periodic=" << periodic;
+                }
+            }
+        }
+    }
+    EXPECT_GE(runs, 1);
+    if (vbmi) {
+        EXPECT_EQ(permuted_runs, 1);
+    } else {
+        std::printf("note: this CPU has no AVX-512 VBMI; only the gather path was checked\n");
+    }
 }
 
 TEST(Simd, TheWholeNoiseFamilyEqualsTheScalarLibraryBitForBitOnEveryTarget) {
