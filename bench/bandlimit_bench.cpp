@@ -3,7 +3,8 @@
 // samples over independent seeds), then the unmodified shader through the VM at each sample count
 // and its bandlimited version at 1 and 4 spp; each with its surface-shader CPU time (the median
 // of --runs renders), RMSE and largest difference against the reference, and the colour range it
-// reached. One CSV row per configuration on stdout; --images DIR also writes each image (.png)
+// reached, and its mean difference inside (bias_inside: a wrong mean, as against noise or blur).
+// One CSV row per configuration on stdout; --images DIR also writes each image (.png)
 // and its difference from the reference, for the study's page of failures. Every render weighs its
 // samples by the object's coverage of their cells (RenderOptions::coverage; --point-outline: not).
 #include <algorithm>
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
     std::vector<int> spps = {1, 4, 16, 64};
     int size = 256, ref_spp = 1024, runs = 3, threads = 2;
     std::string images;
+    std::vector<std::pair<std::string, std::vector<float>>> params;  // --param name=value, on the surface
     bool coverage = true;  // every render weighs its samples by the object's coverage (stages/coverage.h)
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
@@ -70,10 +72,21 @@ int main(int argc, char** argv) {
         else if (a == "--runs") runs = std::atoi(next().c_str());
         else if (a == "--images") images = next();
         else if (a == "--point-outline") coverage = false;
+        else if (a == "--param") {
+            const std::string nv = next();
+            const size_t eq = nv.find('=');
+            char* end = nullptr;
+            const float value = eq == std::string::npos ? 0.0f : std::strtof(nv.c_str() + eq + 1, &end);
+            if (eq == std::string::npos || eq == 0 || !end || *end != '\0' || end == nv.c_str() + eq + 1) {
+                std::fprintf(stderr, "bench_bandlimit: --param wants name=number, not '%s'\n", nv.c_str());
+                return 2;
+            }
+            params.push_back({nv.substr(0, eq), {value}});
+        }
         else {
             std::fprintf(stderr,
                          "usage: bench_bandlimit [--shaders a,b] [--objects plane,sphere] [--spps 1,4,16] [--size N]\n"
-                         "                       [--ref-spp N] [--runs N] [--images DIR] [--point-outline]\n");
+                         "                       [--ref-spp N] [--runs N] [--images DIR] [--point-outline] [--param name=value]\n");
             return 2;
         }
     }
@@ -81,7 +94,7 @@ int main(int argc, char** argv) {
     std::vector<render::ShaderInstance> lights = {
         {compile(dir + "ambientlight.sl", false), {{"intensity", {0.2f}}}, {}},
         {compile(dir + "distantlight.sl", false), {{"from", {-1, 1.5f, -2}}, {"to", {0, 0, 0}}}, {}}};
-    std::printf("shader,object,technique,spp,surface_seconds,rmse,rmse_inside,max_error,min_value,max_value\n");
+    std::printf("shader,object,technique,spp,surface_seconds,rmse,rmse_inside,bias_inside,max_error,min_value,max_value\n");
     for (const auto& shader : shaders) {
         const bc::Program plain = compile(dir + shader + ".sl", false), smooth = compile(dir + shader + ".sl", true);
         for (const auto& object : objects) {
@@ -131,7 +144,7 @@ int main(int argc, char** argv) {
                     o.spp = spp;
                     o.seed = 1;
                     o.threads = 1;  // the surface shader's CPU time, without a second thread's contention
-                    render::ShaderInstance surface{program, {}, {}};
+                    render::ShaderInstance surface{program, params, {}};
                     render::RenderStats st;
                     std::string err;
                     if (!render::render(surface, lights, o, img, st, err)) {
@@ -140,22 +153,24 @@ int main(int argc, char** argv) {
                     }
                     seconds.push_back(st.surface_seconds);
                 }
-                double sum = 0, worst = 0, lo = INFINITY, hi = -INFINITY, sum_in = 0;
+                double sum = 0, worst = 0, lo = INFINITY, hi = -INFINITY, sum_in = 0, bias_in = 0;
                 size_t count_in = 0;
                 for (size_t k = 0; k < ref.size(); ++k) {
                     const double d = img.rgb[k] - ref[k];
                     sum += d * d;
                     if (inside[k / 3]) {
                         sum_in += d * d;
+                        bias_in += d;
                         ++count_in;
                     }
                     worst = std::max(worst, std::fabs(d));
                     lo = std::min(lo, static_cast<double>(img.rgb[k]));
                     hi = std::max(hi, static_cast<double>(img.rgb[k]));
                 }
-                std::printf("%s,%s,%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", shader.c_str(), object.c_str(), technique.c_str(),
+                std::printf("%s,%s,%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", shader.c_str(), object.c_str(), technique.c_str(),
                             spp, median(seconds), std::sqrt(sum / static_cast<double>(ref.size())),
-                            std::sqrt(sum_in / static_cast<double>(std::max<size_t>(count_in, 1))), worst, lo, hi);
+                            std::sqrt(sum_in / static_cast<double>(std::max<size_t>(count_in, 1))),
+                            bias_in / static_cast<double>(std::max<size_t>(count_in, 1)), worst, lo, hi);
                 std::fflush(stdout);
                 if (!images.empty()) {
                     std::string err;

@@ -173,6 +173,9 @@ private:
     void bl_forget(const Symbol* written);
     void bl_moments(const Expr* source, Reg x, Reg& width, Reg& centre);
     bool bl_var_moments(const Expr& v, Reg& width, Reg& centre);
+    bool bl_sym_moments(const Symbol* sym, Reg& width, Reg& centre);
+    bool bl_shifted_moments(const Expr& e, std::pair<Reg, Reg>& moments);
+    Reg gen_assign_plain(const Expr& e);
 
     // --- optimisation ---
     void remove_dead_code();
@@ -1111,6 +1114,16 @@ void Codegen::store(const Expr& target, Reg value) {
 
 Reg Codegen::gen_assign(const Expr& e, Reg want) {
     (void)want;
+    // --bandlimit: x += k, x -= k, x *= k, x /= k and x = x op k (k a constant; any uniform for + and
+    // -) move x's footprint by the chain rule, so its moments are kept rather than taken anew.
+    std::pair<Reg, Reg> shifted;
+    const bool keep = m_opts.bandlimit && bl_shifted_moments(e, shifted);
+    Reg r = gen_assign_plain(e);
+    if (keep) m_bl_moments[root(e.args[0]->symbol)] = shifted;
+    return r;
+}
+
+Reg Codegen::gen_assign_plain(const Expr& e) {
     const Expr& lhs = *e.args[0];
     const Expr& rhs = *e.args[1];
     if (m_opts.bandlimit && lhs.kind == ExprKind::Ident && lhs.symbol) {
@@ -1860,11 +1873,60 @@ void Codegen::note(SourceLoc loc, const std::string& what) {
 // into registers of their own) and reused until the variable is written. False for anything else.
 bool Codegen::bl_var_moments(const Expr& v, Reg& width, Reg& centre) {
     if (v.kind != ExprKind::Ident || !v.symbol || v.type.base != BaseType::Float || v.type.is_array() || !vary(v)) return false;
-    const Symbol* var = root(v.symbol);
+    return bl_sym_moments(v.symbol, width, centre);
+}
+
+// x op= k or x = x op k / k op x, k a uniform (a constant for * and /), with x's moments known or
+// taken now: the moments x has after it (width |k| w or w / |k|, centre the same map of x's), in
+// registers of their own. False for any other assignment.
+bool Codegen::bl_shifted_moments(const Expr& e, std::pair<Reg, Reg>& moments) {
+    const Expr& lhs = *e.args[0];
+    const Expr& rhs = *e.args[1];
+    if (lhs.kind != ExprKind::Ident || !lhs.symbol || lhs.type.base != BaseType::Float || lhs.type.is_array() || !vary(lhs))
+        return false;
+    const Symbol* x = root(lhs.symbol);
+    if (m_bl_floor_of.count(x) || m_bl_fract.count(x)) return false;  // the fract idiom's, not this
+    TokKind op = e.op == TokKind::PLUS_ASSIGN ? TokKind::PLUS : e.op == TokKind::MINUS_ASSIGN ? TokKind::MINUS
+               : e.op == TokKind::STAR_ASSIGN ? TokKind::STAR : e.op == TokKind::SLASH_ASSIGN ? TokKind::SLASH : TokKind::End;
+    const Expr* k = &rhs;
+    bool x_left = true;
+    if (e.op == TokKind::ASSIGN) {
+        if (rhs.kind != ExprKind::Binary || rhs.args.size() != 2) return false;
+        op = rhs.op;
+        auto is_x = [&](const Expr& a) { return a.kind == ExprKind::Ident && a.symbol && root(a.symbol) == x; };
+        if (is_x(*rhs.args[0])) k = rhs.args[1].get();
+        else if (is_x(*rhs.args[1])) {
+            k = rhs.args[0].get();
+            x_left = false;
+        } else return false;
+    }
+    if (op != TokKind::PLUS && op != TokKind::MINUS && op != TokKind::STAR && op != TokKind::SLASH) return false;
+    if (op == TokKind::SLASH && !x_left) return false;  // k / x is not affine in x
+    if (k->type.base != BaseType::Float || k->type.is_array() || vary(*k) || !same_value(*k, *k)) return false;
+    Reg kr = convert(gen(*k), RegKind::Float);
+    const std::vector<float>* kv = const_value(kr);
+    const bool scales = op == TokKind::STAR || op == TokKind::SLASH;
+    if (scales && (!kv || kv->size() != 1 || !std::isfinite((*kv)[0]) || (*kv)[0] == 0)) return false;
+    Reg w, c;
+    if (!bl_sym_moments(lhs.symbol, w, c)) return false;
+    // A shift keeps the width's register itself (moment registers are never written again).
+    Reg nw = w, nc = new_reg(RegKind::Float, true);
+    if (scales) {
+        nw = new_reg(RegKind::Float, true);
+        binary_op(op, w, const_float(std::fabs((*kv)[0])), nw);
+    }
+    binary_op(op, x_left ? c : kr, x_left ? kr : c, nc);
+    moments = {nw, nc};
+    return true;
+}
+
+bool Codegen::bl_sym_moments(const Symbol* sym, Reg& width, Reg& centre) {
+    if (!sym || sym->type.base != BaseType::Float || sym->type.is_array() || !sym_vary(sym)) return false;
+    const Symbol* var = root(sym);
     auto it = m_bl_moments.find(var);
     if (it == m_bl_moments.end()) {
         for (const char* g : {"u", "v", "du", "dv"}) global_reg(g, BaseType::Float, true);
-        Reg value = var_reg(v.symbol);
+        Reg value = var_reg(sym);
         Reg w = emit_call(row_of("filterwidth", "f(f)"), new_reg(RegKind::Float, true), {value});
         Reg c = emit_call(row_of("filtercenter", "f(f)"), new_reg(RegKind::Float, true), {value});
         it = m_bl_moments.emplace(var, std::make_pair(w, c)).first;
@@ -2138,22 +2200,52 @@ bool Codegen::gen_if_blended(const Stmt& s) {
     }
     Reg w = cond_weight(*s.cond);
     for (const Reg& r : vars) start.push_back(move_into(r, temp(r.kind, true)));
-    // Every lane runs both branches, so the moments of what they do not assign hold throughout;
-    // those of what they assign are forgotten as each branch's values are put back.
-    const auto forget_assigned = [&]() {
-        for (const Symbol* v : assigned) m_bl_moments.erase(v);
+    // Every lane runs both branches, so the moments of what they do not assign hold throughout.
+    // Those of what they assign are taken as each branch leaves them (kept where a branch only
+    // shifts or scales a variable, as in brick's `ss += 0.5`) and blended by the weight like the
+    // values; a variable whose moments a branch loses has none after the if. Taking them afresh
+    // after the blend would difference its neighbours across the blend, where a partly shifted
+    // row next to an unshifted one reads as a footprint many times too wide.
+    std::vector<const Symbol*> floats;
+    for (const Symbol* v : assigned)
+        if (!declared.count(v) && v->type.base == BaseType::Float && !v->type.is_array() && sym_vary(v)) floats.push_back(v);
+    std::unordered_map<const Symbol*, std::pair<Reg, Reg>> before, after_then;
+    for (const Symbol* v : floats) {
+        Reg vw, vc;
+        if (bl_sym_moments(v, vw, vc)) before[v] = {vw, vc};
+    }
+    const auto take_assigned = [&](std::unordered_map<const Symbol*, std::pair<Reg, Reg>>* into) {
+        for (const Symbol* v : assigned) {
+            auto it = m_bl_moments.find(v);
+            if (into && it != m_bl_moments.end()) (*into)[v] = it->second;
+            if (it != m_bl_moments.end()) m_bl_moments.erase(it);
+        }
     };
     gen_stmt(*s.body[0]);
-    forget_assigned();
+    take_assigned(&after_then);
+    for (const auto& [v, m] : before) m_bl_moments[v] = m;
     std::vector<Reg> then_values;
     for (size_t i = 0; i < vars.size(); ++i) {
         then_values.push_back(move_into(vars[i], temp(vars[i].kind, true)));
         move_into(start[i], vars[i]);
     }
     if (s.body.size() > 1) gen_stmt(*s.body[1]);
-    forget_assigned();
+    std::unordered_map<const Symbol*, std::pair<Reg, Reg>> after_else;
+    take_assigned(&after_else);
     set_line(s.loc);
     for (size_t i = 0; i < vars.size(); ++i) emit_call(row_of("mix", "g(g,g,f)"), vars[i], {vars[i], then_values[i], w});
+    for (const Symbol* v : floats) {
+        auto t = after_then.find(v), e = after_else.find(v);
+        if (t == after_then.end() || e == after_else.end()) continue;
+        auto blend = [&](Reg a, Reg b) {
+            if (a.id == b.id) return a;
+            Reg r = new_reg(RegKind::Float, true);
+            emit_call(row_of("mix", "g(g,g,f)"), r, {a, b, w});
+            return r;
+        };
+        Reg bw = blend(e->second.first, t->second.first), bc = blend(e->second.second, t->second.second);
+        m_bl_moments[v] = {bw, bc};
+    }
     note(s.loc, "if blended by its smoothed condition");
     return true;
 }

@@ -133,28 +133,21 @@ float smoothstep(float e0, float e1, float m, float w) noexcept {
 }
 
 float stepfract(float edge, float m, float w, float period) noexcept {
-    const double s0 = sigma_of(w);
-    if (s0 == 0 || !(period > 0)) return step(edge, rsl::mod(m, period), 0.0f);
     // In units of the period: x' = x / p, edge e in [0, 1]; the pattern is 1 on [k + e, k + 1).
-    const double p = period, e = std::clamp(edge / p, 0.0, 1.0), s = s0 / p;
+    // The mean over the footprint's box [x - h, x + h] is the train's antiderivative at the two
+    // ends, G(y) = floor(y) (1 - e) + max(fract(y) - e, 0), differenced and divided by 2h.
+    const bool wide = w > 0 && std::isfinite(w) && period > 0;
+    const double p = period, h = wide ? 0.5 * static_cast<double>(w) / p : 0.0;
+    if (!(h >= kTinyHalfWidth)) return step(edge, rsl::mod(m, period), 0.0f);
+    const double e = std::clamp(edge / p, 0.0, 1.0);
     double x = static_cast<double>(m) / p;
     if (!std::isfinite(x)) return static_cast<float>(1 - e);
-    x -= std::floor(x);
-    if (s < 0.25) {
-        double sum = 0;
-        for (double k = std::floor(x - 9 * s) - 1; k <= std::floor(x + 9 * s) + 1; k += 1)
-            sum += Phi((k + 1 - x) / s) - Phi((k + e - x) / s);
-        return narrow(std::clamp(sum, 0.0, 1.0));
-    }
-    // The train's Fourier series, each harmonic damped by exp(-2 pi^2 n^2 s^2):
-    // 1 - e + sum (-sin(2 pi n e) cos(2 pi n x) + (cos(2 pi n e) - 1) sin(2 pi n x)) / (pi n).
-    double sum = 1 - e;
-    const int harmonics = static_cast<int>(std::ceil(1.08 / s));
-    for (int n = 1; n <= harmonics; ++n) {
-        const double damp = std::exp(-2 * kPi * kPi * n * n * s * s), a = 2 * kPi * n;
-        sum += damp * (-std::sin(a * e) * std::cos(a * x) + (std::cos(a * e) - 1) * std::sin(a * x)) / (kPi * n);
-    }
-    return narrow(std::clamp(sum, 0.0, 1.0));
+    x -= std::floor(x);  // the mean has period 1 in x; keeps the antiderivative's terms small
+    auto G = [e](double y) {
+        const double k = std::floor(y);
+        return k * (1 - e) + std::max(y - k - e, 0.0);
+    };
+    return narrow(std::clamp((G(x + h) - G(x - h)) / (2 * h), 0.0, 1.0));
 }
 
 float noise(float n, float w, float centre) noexcept {

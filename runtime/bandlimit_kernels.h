@@ -28,9 +28,14 @@ float clamp(float m, float w, float lo, float hi) noexcept;
 float sin(float m, float w) noexcept;
 float cos(float m, float w) noexcept;
 float smoothstep(float e0, float e1, float m, float w) noexcept;
-/// step(edge, mod(x, period)) for x of mean m and width w: the share of the gaussian on the upper
-/// parts [k period + edge, (k + 1) period) of the pulse train.
+/// step(edge, mod(x, period)) for x of mean m and width w: unlike the rules above, the exact mean
+/// over the footprint's box [m - w/2, m + w/2] (the sample's cell, which is what the renderer's
+/// jittered strata average; its pixel filter, box or gaussian, then weighs the cells as it weighs
+/// point samples): the share of the box on the pulses [k period + edge, (k + 1) period).
 float stepfract(float edge, float m, float w, float period) noexcept;
+/// Below this half-width (in periods) the box is narrower than a float's resolution of the
+/// pattern, and stepfract point-samples.
+inline constexpr double kTinyHalfWidth = 1e-9;
 /// A noise value n (RSL's noise, centred on `centre`: 0.5 for noise, 0 for snoise) at a point whose
 /// footprint is w wide in the noise's lattice units, pulled towards its centre as a gaussian of that
 /// width averages the noise: by exp(-kNoiseDecay sigma^2).

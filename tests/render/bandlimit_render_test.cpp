@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "compiler/bandlimit.h"
@@ -52,6 +53,14 @@ double gaussian_average(const std::function<double(double)>& f, double m, double
         weight += w;
     }
     return sum / weight;
+}
+
+// The mean of f over the box [m - w/2, m + w/2] by the midpoint rule (independent of the pass's
+// antiderivative): an indicator's error is at most one step's share per jump inside the box.
+double box_average(const std::function<double(double)>& f, double m, double w, int steps = 200000) {
+    double sum = 0;
+    for (int i = 0; i < steps; ++i) sum += f(m + w * ((i + 0.5) / steps - 0.5));
+    return sum / steps;
 }
 
 // Renders `shader` at 1 spp on the facing plane (no lights: the shaders set Ci themselves) and
@@ -122,11 +131,56 @@ TEST(Bandlimit, SinIsDampedByTheGaussian) {
                   2e-4, "sin");
 }
 
-TEST(Bandlimit, PeriodicPatternsAreTheirPulseTrainsAveragedOverTheGaussian) {
+TEST(Bandlimit, ThePulseTrainIsItsExactMeanOverTheBox) {
+    // step(e, mod(x, p)) averaged over [m - w/2, m + w/2]: first cases worked by hand, then the
+    // indicator integrated numerically over widths from 1e-4 of a period to 50 periods, with the
+    // box's centre and ends on the pulses' edges and between them.
+    namespace bl = mortar::bandlimit_lanes;
+    // Edge 0.3, period 0.7: the pulses are [0.3, 0.7) + 0.7 k. [0.6, 0.8] is half on [0.6, 0.7).
+    EXPECT_NEAR(bl::stepfract(0.3f, 0.7f, 0.2f, 0.7f), 0.5, 1e-6);
+    // A box one period wide holds one pulse wherever it sits: 0.4 / 0.7.
+    for (float m : {0.0f, 0.13f, 0.3f, 0.65f, 5.01f, -2.2f}) EXPECT_NEAR(bl::stepfract(0.3f, m, 0.7f, 0.7f), 4.0 / 7.0, 1e-6) << m;
+    // Inside a pulse, inside a gap: 1 and 0; centred on a rising edge: 1/2.
+    EXPECT_NEAR(bl::stepfract(0.3f, 0.5f, 0.1f, 0.7f), 1.0, 1e-6);
+    EXPECT_NEAR(bl::stepfract(0.3f, 0.85f, 0.1f, 0.7f), 0.0, 1e-6);
+    EXPECT_NEAR(bl::stepfract(0.3f, 1.0f, 0.1f, 0.7f), 0.5, 1e-6);
+    // Three quarters of a box 1e-4 wide past the edge at 0.3 (the expectation from the floats' own
+    // values, whose rounding is a visible share of so narrow a box).
+    {
+        const float m = 0.300025f, w = 1e-4f;
+        const double want = (static_cast<double>(m) + 0.5 * w - 0.3f) / w;
+        EXPECT_NEAR(bl::stepfract(0.3f, m, w, 1.0f), want, 1e-6);
+        EXPECT_NEAR(want, 0.75, 1e-3);
+    }
+    // Wider than many periods: the mean tends to 1 - e, within (one period's share) / width.
+    EXPECT_NEAR(bl::stepfract(0.25f, 0.1f, 1000.0f, 1.0f), 0.75, 1e-3);
+    for (float edge : {0.0f, 0.1f, 0.5f, 0.95f, 1.3f})
+        for (double w : {1e-4, 1e-3, 0.05, 0.5, 0.999, 1.0, 1.001, 2.5, 7.3, 20.0})
+            for (double m : {-3.0, 0.0, 0.05, 0.5, 1.0, 2.0 + 0.5e-4, 17.35}) {
+                // Steps enough that each of the box's 2w + 2 jumps costs at most 1/(20000 max(w, 1)).
+                const int steps = 20000 * static_cast<int>(std::ceil(std::max(w, 1.0)));
+                const float mf = static_cast<float>(m), wf = static_cast<float>(w);
+                const double e = std::clamp(static_cast<double>(edge), 0.0, 1.0);
+                auto train = [e](double x) { return x - std::floor(x) >= e ? 1.0 : 0.0; };
+                const double want = box_average(train, mf, wf, steps);
+                EXPECT_NEAR(bl::stepfract(edge, mf, wf, 1.0f), want, 3e-4) << edge << " " << m << " " << w;
+                // A period of 2.5, everything scaled by it (expected from the scaled floats).
+                const float es = edge * 2.5f, ms = mf * 2.5f, ws = wf * 2.5f;
+                const double e2 = std::clamp(static_cast<double>(es) / 2.5, 0.0, 1.0);
+                auto train2 = [e2](double x) { return x / 2.5 - std::floor(x / 2.5) >= e2 ? 1.0 : 0.0; };
+                EXPECT_NEAR(bl::stepfract(es, ms, ws, 2.5f), box_average(train2, ms, ws, steps), 3e-4) << edge << " " << m << " " << w;
+            }
+    // No footprint, no number: point-sampled; a centre that is no number: the train's mean.
+    EXPECT_EQ(bl::stepfract(0.3f, 0.5f, 0.0f, 1.0f), 1.0f);
+    EXPECT_EQ(bl::stepfract(0.3f, 0.2f, NAN, 1.0f), 0.0f);
+    EXPECT_NEAR(bl::stepfract(0.3f, INFINITY, 0.1f, 1.0f), 0.7, 1e-6);
+}
+
+TEST(Bandlimit, PeriodicPatternsAreTheirPulseTrainsAveragedOverTheFootprintsBox) {
     // The lecture's two forms of a periodic ramp: x - floor(x) in one expression (the woods) and
     // floor then subtract (brick), and mod against a constant; each thresholded. Expected: the
-    // indicator averaged over the gaussian numerically. 20 periods across the plane put a period
-    // at about 4.5 pixels.
+    // indicator averaged over the pixel's box numerically. 20 periods across the plane put a
+    // period at about 4.5 pixels.
     const double f = 20;
     auto train = [](double edge) {
         return [edge](double x) { return x - std::floor(x) >= edge ? 1.0 : 0.0; };
@@ -138,8 +192,42 @@ TEST(Bandlimit, PeriodicPatternsAreTheirPulseTrainsAveragedOverTheGaussian) {
         render::ShaderInstance shader = compile_source(std::string("surface probe() { ") + body + " Oi = 1; }", true, &notes);
         std::string joined;
         for (const auto& n : notes) joined += n + "\n";
-        expect_pixels(shader, [&](double s) { return gaussian_average(train(0.3), f * s, f * kSigma); }, 5e-4, body);
+        // The pulse train's rule is the box of the pixel's footprint, kDs wide in s.
+        expect_pixels(shader, [&](double s) { return box_average(train(0.3), f * s, f * kDs, 20000); }, 5e-4, body);
         EXPECT_NE(joined.find("pulse train"), std::string::npos) << body << "\n" << joined;
+    }
+}
+
+TEST(Bandlimit, AShiftInABlendedIfKeepsTheFootprintOfWhatItShifts) {
+    // Brick's row shift: if (mod(t, 1) > T) x += 0.5, then the pulse train of x. t is linear in y
+    // (pixel row y spans t_at(y / kSize) .. t_at((y + 1) / kSize), kDs wide, within [0, 1)), and T
+    // lies 30% into row 64, whose blend weight (the box share of the pulse train mod(t, 1) > T) is
+    // the only one strictly between 0 and 1. Every other row is then exactly the
+    // train's box average over the pixel, at x + 0.5 or x. The rows next to row 64 are the test:
+    // x's footprint taken from its neighbours after the blend would see a jump of 0.5 0.3 there.
+    const double f = 20;
+    auto t_at = [](double fy) { return (1 - 4.7 * (1 - 2 * fy) * std::tan(15.0 * M_PI / 180.0)) / 2; };
+    const float edge_t = static_cast<float>(t_at((64 + 0.3) / kSize));
+    const std::string source = fmt::format(
+        "surface probe() {{ float x = s * 20; if (mod(t, 1) > {:.9g}) x += 0.5; float k = floor(x); x -= k; Ci = step(0.3, x); Oi = 1; }}",
+        edge_t);
+    render::ShaderInstance shader = compile_source(source, true);
+    render::RenderOptions opt;
+    opt.width = opt.height = kSize;
+    opt.object = render::Object::Plane;
+    render::Image img;
+    render::RenderStats stats;
+    std::string err;
+    ASSERT_TRUE(render::render(shader, {}, opt, img, stats, err)) << err;
+    auto train = [](double x) { return x - std::floor(x) >= 0.3 ? 1.0 : 0.0; };
+    for (int y = 58; y <= 70; ++y) {
+        if (y == 64) continue;
+        const double shift = t_at((y + 0.5) / kSize) > edge_t ? 0.5 : 0.0;
+        for (int x = 16; x < kSize - 16; ++x) {
+            const double want = box_average(train, f * s_at((x + 0.5) / kSize) + shift, f * kDs, 20000);
+            const float got = img.rgb[(static_cast<size_t>(y) * kSize + static_cast<size_t>(x)) * 3];
+            EXPECT_NEAR(got, want, 5e-4) << "pixel " << x << "," << y;
+        }
     }
 }
 
@@ -170,7 +258,7 @@ TEST(Bandlimit, LaneRulesAgreeWithTheMomentRules) {
             };
             EXPECT_NEAR(bl::smoothstep(0.1f, 0.9f, mf, wf), gaussian_average(ss, m, s), 2e-5) << m << " " << w;
             auto train = [](double v) { return v / 0.7 - std::floor(v / 0.7) >= 0.3 / 0.7 ? 1.0 : 0.0; };
-            EXPECT_NEAR(bl::stepfract(0.3f, mf, wf, 0.7f), gaussian_average(train, m, s, 200000), 2e-4) << m << " " << w;
+            EXPECT_NEAR(bl::stepfract(0.3f, mf, wf, 0.7f), box_average(train, m, w), 2e-4) << m << " " << w;
         }
 }
 
