@@ -400,7 +400,8 @@ int main(int argc, char** argv) {
         wrote = true;
         if (stats) {
             double samples = static_cast<double>(st.samples);
-            std::printf("  compile %.3f s, shade %.3f s, write %.3f s; %.0f samples shaded, %.2f M samples/s; "
+            // Microseconds: a fast render's shade time over its samples is read from these.
+            std::printf("  compile %.6f s, shade %.6f s, write %.6f s; %.0f samples shaded, %.2f M samples/s; "
                         "%.3f VM instructions per sample (%.1f per grid)\n",
                         secs(t0, t1), secs(t1, t2), secs(t2, t3), samples, samples / st.shade_seconds / 1e6,
                         samples > 0 ? static_cast<double>(st.instructions) / samples : 0.0,

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <regex>
 #include <thread>
 #include <vector>
 
@@ -202,6 +203,21 @@ TEST(Slrender, RendersTheDefaultAndSaysWhereItWrote) {
     ASSERT_EQ(run(slrender("--res 64 64 -o " + png), &out, &err), 0) << err;
     EXPECT_NE(out.find("wrote " + png + " (64x64, 1 spp, brick on a sphere"), std::string::npos) << out;
     EXPECT_TRUE(only_files(dir, {"brick.png"}));
+}
+
+TEST(Slrender, StatsGiveTheStagesTimesInMicrosecondsAndTheSamplesShaded) {
+    // The square [-1,1]^2 from 4.7 away with a 30-degree field: pixel x of 64 is hit where
+    // |2 (x + 0.5) / 64 - 1| * 4.7 * tan(15 deg) <= 1, i.e. |x + 0.5 - 32| <= 25.40 (the nearest
+    // centres are 24.5 and 25.5 away): x = 7 .. 56, 50 pixels each way.
+    TempDir dir;
+    std::string out, err;
+    std::string sl = dir.write("flat.sl", "surface flat() { Ci = color(u, v, 0.5); Oi = 1; }\n");
+    ASSERT_EQ(run(slrender(sl + " --object plane --res 64 64 --stats -o " + dir.file("f.png")), &out, &err), 0) << err;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(compile \d+\.\d{6} s, shade (\d+\.\d{6}) s, write \d+\.\d{6} s; (\d+) samples shaded)")))
+        << out;
+    EXPECT_GT(std::stod(m[1]), 0.0) << out;
+    EXPECT_EQ(m[2], "2500") << out;
 }
 
 TEST(Slrender, BadInputGetsAMessageAndLeavesNoFile) {
