@@ -333,6 +333,7 @@ int main(int argc, char** argv) {
         opt.seed = seed;
         opt.coverage = coverage;
         opt.filter = filter == "gaussian" ? render::Filter::Gaussian : render::Filter::Box;
+        opt.alpha = false;  // the files carry the colour only
         noise::variant_from_name(noise_name, opt.noise);
         opt.check_nonfinite = check_nan;
         opt.profile = profile;

@@ -791,10 +791,13 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     out.y = wy0;
     out.full_width = o.width;
     out.full_height = o.height;
+    // Alpha only for a host that reads it, or the imager, which works on it.
+    const bool want_alpha = o.alpha || o.imager;
     // Refuse, before allocating, an image that cannot fit: the colour and every AOV channel (at
     // most 3 each) in floats, against RenderOptions::max_image_bytes or half the machine's memory.
     {
-        const double bytes = static_cast<double>(out.width) * out.height * (4.0 + 3.0 * static_cast<double>(o.aovs.size())) * sizeof(float);
+        const double bytes = static_cast<double>(out.width) * out.height *
+                             ((want_alpha ? 4.0 : 3.0) + 3.0 * static_cast<double>(o.aovs.size())) * sizeof(float);
         double limit = static_cast<double>(o.max_image_bytes);
         if (limit <= 0) {
             const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
@@ -822,7 +825,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     out.rgb.clear();
     out.alpha.clear();
     out.rgb.resize(static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * 3);
-    out.alpha.resize(static_cast<size_t>(out.width) * static_cast<size_t>(out.height));
+    if (want_alpha) out.alpha.resize(static_cast<size_t>(out.width) * static_cast<size_t>(out.height));
     // AOVs: output varying parameters, read from their registers after each grid.
     std::vector<Shared::Aov> aovs;
     out.aov_names.clear();

@@ -47,6 +47,10 @@ struct RenderOptions {
     /// counts as covered when its ray hits (what the goldens and the per-pixel tests assume).
     bool coverage = false;
     Filter filter = Filter::Box;
+    /// Fill Image::alpha. Off (and no imager, which reads it), Image::alpha stays empty: image
+    /// files carry the colour only, so a program that only writes a file needs none, and the
+    /// image's memory, which the tiles touch first, is a quarter smaller.
+    bool alpha = true;
     uint32_t seed = 1;
     int threads = 1;
     Object object = Object::Sphere;
@@ -168,7 +172,8 @@ struct Image {
     int full_width = 0, full_height = 0;
     Pixels rgb;
     /// Coverage times opacity (the mean of Oi's components), filtered like the colour, one per
-    /// pixel; after an imager, what it left in alpha. Image files carry the colour only.
+    /// pixel; after an imager, what it left in alpha. Image files carry the colour only. Empty
+    /// when RenderOptions::alpha was off.
     Pixels alpha;
     /// Extra channels (RenderOptions::aovs): names ("coverage", or "N.x" "N.y" "N.z" for triples)
     /// and their values, aov_names.size() per pixel.

@@ -285,6 +285,52 @@ TEST(Render, EveryPixelIsWrittenOverWhateverTheImageHeld) {
         }
 }
 
+// Without alpha (RenderOptions::alpha off, as slrender renders) the colour is the same, bit for
+// bit, and Image::alpha is left empty, also where the image held an alpha before; an imager, which
+// works on alpha, still gets it.
+TEST(Render, WithoutAlphaTheColourIsTheSameAndAlphaStaysEmpty) {
+    render::ShaderInstance brick = compile_file(kShaders + "brick.sl");
+    std::vector<render::ShaderInstance> lights{light("ambientlight", {{"intensity", {0.2f}}}),
+                                               light("distantlight", {{"from", {-1, 1.5f, -2}}, {"to", {0, 0, 0}}})};
+    render::RenderOptions opt;
+    opt.width = 75;
+    opt.height = 61;
+    for (render::Filter filter : {render::Filter::Box, render::Filter::Gaussian})
+        for (int spp : {1, 4})
+            for (bool crop : {false, true}) {
+                opt.filter = filter;
+                opt.spp = spp;
+                opt.crop[0] = crop ? 0.3f : 0.0f;
+                opt.crop[1] = crop ? 0.7f : 1.0f;
+                opt.crop[2] = crop ? 0.1f : 0.0f;
+                opt.crop[3] = crop ? 0.45f : 1.0f;
+                render::Image with, without;
+                render::RenderStats stats;
+                std::string err;
+                opt.alpha = true;
+                ASSERT_TRUE(render::render(brick, lights, opt, with, stats, err)) << err;
+                ASSERT_EQ(with.alpha.size(), static_cast<size_t>(with.width * with.height));
+                without.alpha.assign(16, 0.5f);
+                opt.alpha = false;
+                ASSERT_TRUE(render::render(brick, lights, opt, without, stats, err)) << err;
+                EXPECT_EQ(without.rgb, with.rgb) << "filter " << static_cast<int>(filter) << " spp " << spp << " crop " << crop;
+                EXPECT_TRUE(without.alpha.empty());
+            }
+    render::ShaderInstance exposure = compile_file(kShaders + "exposure.sl");
+    opt = render::RenderOptions();
+    opt.width = opt.height = 40;
+    opt.imager = &exposure;
+    render::Image with, without;
+    render::RenderStats stats;
+    std::string err;
+    ASSERT_TRUE(render::render(brick, lights, opt, with, stats, err)) << err;
+    opt.alpha = false;
+    ASSERT_TRUE(render::render(brick, lights, opt, without, stats, err)) << err;
+    EXPECT_EQ(without.rgb, with.rgb);
+    EXPECT_EQ(without.alpha, with.alpha);
+    EXPECT_EQ(without.alpha.size(), 40u * 40u);
+}
+
 // A render that stops before its last tile leaves zeros where the tiles were not written, not
 // what the buffers held before.
 TEST(Render, ACancelledRenderLeavesZerosNotOldValues) {

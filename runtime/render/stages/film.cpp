@@ -107,6 +107,7 @@ void write_tile(const Film& film, Filter filter, int spp, const Vec3& background
     const size_t naov = film.naov;
     const int x0 = std::max(film.cx0, out.x), x1 = std::min(film.cx0 + film.cw, out.x + out.width);
     const int y0 = std::max(film.cy0, out.y), y1 = std::min(film.cy0 + film.ch, out.y + out.height);
+    const bool with_alpha = !out.alpha.empty();  // RenderOptions::alpha
     if (!gaussian && naov == 0) {
         // The box without AOVs, row by row in loops the compiler vectorises (the same products).
         const int w = x1 - x0;
@@ -115,12 +116,13 @@ void write_tile(const Film& film, Filter filter, int spp, const Vec3& background
             const size_t pixel = static_cast<size_t>(py - out.y) * static_cast<size_t>(out.width) + static_cast<size_t>(x0 - out.x);
             const float *r = film.r.data() + q, *g = film.g.data() + q, *b = film.b.data() + q, *a = film.alpha.data() + q;
             float* rgb = out.rgb.data() + 3 * pixel;
-            float* alpha = out.alpha.data() + pixel;
             for (int i = 0; i < w; ++i) {
                 rgb[3 * i] = r[i] * inv;
                 rgb[3 * i + 1] = g[i] * inv;
                 rgb[3 * i + 2] = b[i] * inv;
             }
+            if (!with_alpha) continue;
+            float* alpha = out.alpha.data() + pixel;
             for (int i = 0; i < w; ++i) alpha[i] = a[i] * inv;
         }
         return;
@@ -134,17 +136,17 @@ void write_tile(const Film& film, Filter filter, int spp, const Vec3& background
                 out.rgb[3 * pixel] = film.r[q] * inv;
                 out.rgb[3 * pixel + 1] = film.g[q] * inv;
                 out.rgb[3 * pixel + 2] = film.b[q] * inv;
-                out.alpha[pixel] = film.alpha[q] * inv;
+                if (with_alpha) out.alpha[pixel] = film.alpha[q] * inv;
                 for (size_t k = 0; k < naov; ++k) out.aov[pixel * naov + k] = film.aov[q * naov + k] * inv;
             } else if (w > 0) {
                 out.rgb[3 * pixel] = film.r[q] / w;
                 out.rgb[3 * pixel + 1] = film.g[q] / w;
                 out.rgb[3 * pixel + 2] = film.b[q] / w;
-                out.alpha[pixel] = film.alpha[q] / w;
+                if (with_alpha) out.alpha[pixel] = film.alpha[q] / w;
                 for (size_t k = 0; k < naov; ++k) out.aov[pixel * naov + k] = film.aov[q * naov + k] / w;
             } else {
                 for (int c = 0; c < 3; ++c) out.rgb[3 * pixel + static_cast<size_t>(c)] = background[c];
-                out.alpha[pixel] = 0.0f;
+                if (with_alpha) out.alpha[pixel] = 0.0f;
                 for (size_t k = 0; k < naov; ++k) out.aov[pixel * naov + k] = 0.0f;
             }
         }
