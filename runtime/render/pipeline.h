@@ -55,6 +55,12 @@ struct Rays {
 /// rays: the camera ray of every lane of the grid of tw x th pixels at (x0, y0).
 void camera_rays(const RayFrame& f, int x0, int y0, int tw, int th, int sample, Rays& out);
 
+/// True if no camera ray through the pixels [x0, x0 + tw) x [y0, y0 + th), whatever its sample and
+/// jitter, can meet the unit sphere at the origin seen from `eye`: the block's cone of directions
+/// (bounded in double) lies more than a margin of 1e-3 radians outside the sphere's. False when in
+/// doubt (the eye at or inside the sphere), so it only ever spares work whose result is a miss.
+bool block_misses_sphere(const RayFrame& f, const Vec3& eye, int x0, int y0, int tw, int th);
+
 /// One grid's hits in camera space, component-major as the VM's registers hold them (component c
 /// of lane l at [c][l]). A lane that misses has mask 0 and zeros.
 struct Hits {

@@ -371,6 +371,9 @@ struct Shared {
     int apron = 0, core = kTile, tiles_x = 0, tx0 = 0, ty0 = 0, crop_tiles_x = 0, tiles = 0;
     float cell_x = 0, cell_y = 0;
     Vec3 ray_dx, ray_dy;
+    // Grids that stage::block_misses_sphere proves empty skip rays, hit and composite: only for the
+    // sphere alone, with nothing looked up behind it (no skybox) and no coverage stage.
+    bool skip_missing_blocks = false;
     Image& out;
 
     std::atomic<int> next{0};
@@ -419,6 +422,7 @@ struct Worker {
     stage::Rays rays;
     stage::Hits hits;
     stage::Samples samples;
+    int background_lanes = 0;  // samples holds the background (alpha 0) over these lanes
     stage::Film film;
     float behind[3][N];  // what each lane sees past the object
     // How much of each lane's cell the object covers: set to 1 once a tile unless the coverage
@@ -688,6 +692,34 @@ bool Worker::run_tile(int job) {
     // Without an outline to cover, every cell is whole: cover stays 1 and no lane is blended.
     const bool covering = sh.outline.kind != stage::Outline::Kind::None;
     if (!covering) std::fill_n(cover, lanes, 1.0f);
+    // A grid whose rays cannot reach the sphere is all background: its samples are what a miss
+    // composites to (the background, alpha 0, AOVs 0), filled once and kept while no grid
+    // composites, and its hits are not worked out. The film takes them as it takes any samples.
+    if (sh.skip_missing_blocks && stage::block_misses_sphere(sh.frame, sh.view.pos, x0, y0, tw, th)) {
+        if (background_lanes < lanes) {
+            for (int c = 0; c < 3; ++c) std::fill_n(samples.rgb[c], lanes, sh.bg[c]);
+            std::fill_n(samples.alpha, lanes, 0.0f);
+            background_lanes = lanes;
+        }
+        std::fill_n(lane_aov.begin(), static_cast<size_t>(lanes) * sh.naov, 0.0f);
+        const float* aov = sh.naov > 0 ? lane_aov.data() : nullptr;
+        for (int sample = 0; sample < o.spp; ++sample) {
+            if (o.cancel && o.cancel->load(std::memory_order_relaxed)) return sh.fail("cancelled");
+            if (sh.gaussian) {
+                // Jittered weights read the film positions of the rays.
+                if (!sh.gaussian_weights.tabled()) stage::camera_rays(sh.frame, x0, y0, tw, th, sample, rays);
+                stage::accumulate_gaussian(sh.gaussian_weights, rays, sample, x0, y0, tw, lanes, samples, aov, film);
+            } else {
+                stage::accumulate_box(lanes, samples, aov, film);
+            }
+        }
+        stage::write_tile(film, o.filter, o.spp, sh.bg, sh.out);
+        if (o.progress) {
+            std::lock_guard<std::mutex> lock(sh.mutex);
+            o.progress(++sh.done, sh.tiles);
+        }
+        return true;
+    }
     for (int sample = 0; sample < o.spp; ++sample) {
         if (o.cancel && o.cancel->load(std::memory_order_relaxed)) return sh.fail("cancelled");
         seed = static_cast<uint32_t>(tile * o.spp + sample);
@@ -730,6 +762,7 @@ bool Worker::run_tile(int job) {
         }
         uint64_t shaded = 0, bad = 0;
         stage::composite(hits.mask, lanes, ci, oi, behind, samples, shaded, bad);
+        background_lanes = 0;
         if (covering) stage::blend_coverage(cover, lanes, behind, samples);
         sh.samples += shaded;
         sh.nonfinite += bad;
@@ -911,6 +944,7 @@ bool render_any(const ShaderInstance* surface, const NativeSurface* native, cons
     sh.cell_y = cell_y;
     sh.ray_dx = ray_dx;
     sh.ray_dy = ray_dy;
+    sh.skip_missing_blocks = o.object == Object::Sphere && o.environment.empty() && sh.outline.kind == stage::Outline::Kind::None;
     auto t0 = std::chrono::steady_clock::now();
     auto work = [&sh]() {
         auto w = std::make_unique<Worker>(sh);

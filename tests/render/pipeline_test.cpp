@@ -1,6 +1,7 @@
 // The renderer's stages (runtime/render/pipeline.h) against hand geometry computed here in double:
 // the camera rays, the sphere's and the square's hits (P, N, u, v, dPdu, dPdv), and the film's
 // box and gaussian weights; on every SIMD target the machine has.
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -331,4 +332,68 @@ TEST(PipelineStages, FilmAveragesTheBoxAndNormalisesTheGaussian) {
     EXPECT_NEAR(out.rgb[3 * (8 * 16 + 9)], 2.0 * w1 / sum_right, 1e-6);
     EXPECT_NEAR(out.rgb[3 * (8 * 16 + 10)], 0.0, 1e-6) << "two pixels away is beyond the radius";
     EXPECT_EQ(out.rgb[0], -1.0f) << "the apron is not written";
+}
+
+TEST(PipelineStages, ABlockProvedToMissTheSphereHasNoRayThatMeetsIt) {
+    // Every block of pixels that block_misses_sphere clears, under several cameras, aspects and
+    // block sizes (the box's 16x16 tiles and the gaussian's 16x16 grids around 12x12 cores), has
+    // no lane of any jittered sample that the hit stage finds on the sphere. And the bound is not
+    // idle: at ordinary fields of view it clears most of the blocks that no ray meets (all but
+    // those near the outline).
+    struct Case {
+        int width, height;
+        float pos[3], look[3], fov;
+    };
+    const Case cases[] = {{256, 256, {0, 0, -4.7f}, {0, 0, 0}, 30},
+                          {240, 120, {0, 0, -4.7f}, {0, 0, 0}, 30},
+                          {90, 200, {2, 1, -3}, {0.3f, 0, 0}, 60},
+                          {128, 128, {0, 0, -1.4f}, {0, 0, 0}, 100},
+                          {200, 200, {0, 6, -9}, {1.5f, 0, 0}, 20}};
+    int cleared_somewhere = 0;
+    for (const Case& c : cases) {
+        RenderOptions o;
+        o.width = c.width;
+        o.height = c.height;
+        o.spp = 4;
+        o.jitter = true;
+        std::copy(c.pos, c.pos + 3, o.camera.position);
+        std::copy(c.look, c.look + 3, o.camera.look_at);
+        o.camera.fov = c.fov;
+        const stage::View view = stage::make_view(o);
+        const stage::RayFrame frame(o, view);
+        auto rays = std::make_unique<stage::Rays>();
+        auto hits = std::make_unique<stage::Hits>();
+        for (const int step : {16, 12}) {
+            const int reach = step == 12 ? 2 : 0;  // the gaussian's apron
+            int empty = 0, cleared = 0;
+            for (int by = 0; by < o.height; by += step)
+                for (int bx = 0; bx < o.width; bx += step) {
+                    const int x0 = std::max(0, bx - reach), y0 = std::max(0, by - reach);
+                    const int tw = std::min(o.width, bx + step + reach) - x0, th = std::min(o.height, by + step + reach) - y0;
+                    const bool proved = stage::block_misses_sphere(frame, view.pos, x0, y0, tw, th);
+                    bool any = false;
+                    for (int sample = 0; sample < o.spp; ++sample) {
+                        stage::camera_rays(frame, x0, y0, tw, th, sample, *rays);
+                        stage::hit(view, Object::Sphere, *rays, *hits);
+                        any = any || hits->any;
+                    }
+                    ASSERT_FALSE(proved && any) << c.width << "x" << c.height << " block at " << x0 << ", " << y0;
+                    empty += any ? 0 : 1;
+                    cleared += proved ? 1 : 0;
+                }
+            // (At a 100-degree field a block spans 20 degrees, and a cone round it is loose.)
+            if (c.fov <= 60) {
+                EXPECT_GE(cleared, empty * 7 / 10) << c.width << "x" << c.height << " step " << step << ": " << empty << " empty";
+            }
+            cleared_somewhere += cleared;
+        }
+    }
+    EXPECT_GT(cleared_somewhere, 100);
+    // From inside the sphere every ray meets it, and nothing is cleared.
+    RenderOptions inside;
+    inside.camera.position[2] = -0.5f;
+    const stage::View view = stage::make_view(inside);
+    const stage::RayFrame frame(inside, view);
+    for (int y0 = 0; y0 < inside.height; y0 += 16)
+        for (int x0 = 0; x0 < inside.width; x0 += 16) ASSERT_FALSE(stage::block_misses_sphere(frame, view.pos, x0, y0, 16, 16));
 }

@@ -1,5 +1,7 @@
 // The camera and the object's placement (View), and what the ray stage needs of the frame.
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "runtime/render/pipeline.h"
 
@@ -56,6 +58,44 @@ RayFrame::RayFrame(const RenderOptions& o, const View& v)
     const float aspect = static_cast<float>(o.width) / static_cast<float>(o.height);
     ax = aspect >= 1 ? aspect : 1;
     ay = aspect >= 1 ? 1 : aspect;
+}
+
+bool block_misses_sphere(const RayFrame& f, const Vec3& eye, int x0, int y0, int tw, int th) {
+    // Every ray of the block is the normalised forward + right cx + up cy of a film position in
+    // the block's closed rectangle (camera_rays' formula). Those points lie on a plane away from
+    // the eye, where the angle from the centre's direction has convex sublevel sets, so the
+    // largest angle from it is at a corner; a ray then makes at least (centre's angle to the
+    // sphere) - (that largest angle) with the direction to the sphere, which misses it when over
+    // the sphere's angular radius asin(1 / distance). The margin covers the lanes' float rounding
+    // (under 1e-6 here) many times over.
+    constexpr double kMargin = 1e-3;
+    const double e[3] = {eye.x, eye.y, eye.z};
+    const double dist2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    if (!(dist2 > 1.0 + 1e-3) || !(dist2 < 1e30)) return false;
+    const double dist = std::sqrt(dist2);
+    const auto dir = [&](double fx, double fy, double out[3]) {
+        const double cx = (2 * fx / f.width - 1) * f.scale * f.ax, cy = (1 - 2 * fy / f.height) * f.scale / f.ay;
+        double len2 = 0;
+        for (int k = 0; k < 3; ++k) {
+            out[k] = static_cast<double>(f.forward[k]) + static_cast<double>(f.right[k]) * cx + static_cast<double>(f.up[k]) * cy;
+            len2 += out[k] * out[k];
+        }
+        for (int k = 0; k < 3; ++k) out[k] /= std::sqrt(len2);
+    };
+    // The angle between unit vectors, accurate near 0 and pi.
+    const auto angle = [](const double a[3], const double b[3]) {
+        const double c0 = a[1] * b[2] - a[2] * b[1], c1 = a[2] * b[0] - a[0] * b[2], c2 = a[0] * b[1] - a[1] * b[0];
+        return std::atan2(std::sqrt(c0 * c0 + c1 * c1 + c2 * c2), a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+    };
+    double centre[3], corner[3];
+    dir(x0 + 0.5 * tw, y0 + 0.5 * th, centre);
+    double spread = 0;
+    for (const auto& [fx, fy] : {std::pair{x0, y0}, {x0 + tw, y0}, {x0, y0 + th}, {x0 + tw, y0 + th}}) {
+        dir(fx, fy, corner);
+        spread = std::max(spread, angle(centre, corner));
+    }
+    const double to_sphere[3] = {-e[0] / dist, -e[1] / dist, -e[2] / dist};
+    return angle(centre, to_sphere) > std::asin(1.0 / dist) + spread + kMargin;
 }
 
 }  // namespace mortar::render::stage
