@@ -154,7 +154,7 @@ void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po
         // The sphere's lanes: its normal, and dPdu and dPdv from the angles; the ground's are flat.
         alignas(64) float nrm[3][kLanes];
         for (int l = 0; l < n; ++l) {
-            const Vec3 p = rsl::normalize(Vec3(po[0][l], po[1][l], po[2][l]));
+            const Vec3 p = lane::normalize(Vec3(po[0][l], po[1][l], po[2][l]));
             nrm[0][l] = p.x;
             nrm[1][l] = p.y;
             nrm[2][l] = p.z;
@@ -167,7 +167,7 @@ void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po
         }
         for (int l = 0; l < n; ++l) {
             const bool round = shape[l] == kSphere;
-            const Vec3 N = rsl::normalize(Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
+            const Vec3 N = lane::normalize(Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
             out.N[0][l] = round ? N.x : flat_n.x;
             out.N[1][l] = round ? N.y : flat_n.y;
             out.N[2][l] = round ? N.z : flat_n.z;
@@ -288,15 +288,15 @@ void footprint(const Rays& rays, float cell_x, float cell_y, Hits& h) {
         const Vec3 Ng(h.Ng[0][l], h.Ng[1][l], h.Ng[2][l]);
         const Vec3 dPdu(h.dPdu[0][l], h.dPdu[1][l], h.dPdu[2][l]);
         const Vec3 dPdv(h.dPdv[0][l], h.dPdv[1][l], h.dPdv[2][l]);
-        const Vec3 d = P * rsl::safe_div(1.0f, P.z);
-        const float nd = rsl::dot(Ng, d);
-        const float a = rsl::dot(dPdu, dPdu), b = rsl::dot(dPdu, dPdv), c = rsl::dot(dPdv, dPdv);
+        const Vec3 d = P * lane::safe_div(1.0f, P.z);
+        const float nd = lane::dot(Ng, d);
+        const float a = lane::dot(dPdu, dPdu), b = lane::dot(dPdu, dPdv), c = lane::dot(dPdv, dPdv);
         const float det = a * c - b * b;
         const bool solvable = det > 1e-12f * a * c;
-        const Vec3 dPx = (ex - d * rsl::safe_div(rsl::dot(Ng, ex), nd)) * P.z;
-        const Vec3 dPy = (ey - d * rsl::safe_div(rsl::dot(Ng, ey), nd)) * P.z;
-        const float pux = rsl::dot(dPdu, dPx), pvx = rsl::dot(dPdv, dPx);
-        const float puy = rsl::dot(dPdu, dPy), pvy = rsl::dot(dPdv, dPy);
+        const Vec3 dPx = (ex - d * lane::safe_div(lane::dot(Ng, ex), nd)) * P.z;
+        const Vec3 dPy = (ey - d * lane::safe_div(lane::dot(Ng, ey), nd)) * P.z;
+        const float pux = lane::dot(dPdu, dPx), pvx = lane::dot(dPdv, dPx);
+        const float puy = lane::dot(dPdu, dPy), pvy = lane::dot(dPdv, dPy);
         const float ux = bound(solvable ? (c * pux - b * pvx) / det : a > 0 ? pux / a : 1.0f);
         const float vx = bound(solvable ? (a * pvx - b * pux) / det : c > 0 ? pvx / c : 1.0f);
         const float uy = bound(solvable ? (c * puy - b * pvy) / det : a > 0 ? puy / a : 1.0f);

@@ -30,7 +30,7 @@ void camera_rays(const RayFrame& f, int x0, int y0, int tw, int th, int sample, 
         const float fx = out.film_x[l] / fw, fy = out.film_y[l] / fh;
         const float cx = (2 * fx - 1) * f.scale * f.ax;
         const float cy = (1 - 2 * fy) * f.scale / f.ay;
-        const Vec3 dir = rsl::normalize(f.forward + f.right * cx + f.up * cy);
+        const Vec3 dir = lane::normalize(f.forward + f.right * cx + f.up * cy);
         out.d[0][l] = dir.x;
         out.d[1][l] = dir.y;
         out.d[2][l] = dir.z;
