@@ -397,3 +397,59 @@ TEST(PipelineStages, ABlockProvedToMissTheSphereHasNoRayThatMeetsIt) {
     for (int y0 = 0; y0 < inside.height; y0 += 16)
         for (int x0 = 0; x0 < inside.width; x0 += 16) ASSERT_FALSE(stage::block_misses_sphere(frame, view.pos, x0, y0, 16, 16));
 }
+
+TEST(PipelineStages, AtThePoleTheSphereTangentsStayFiniteAndTheClosedForm) {
+    // The camera over the pole (world +y, object +z), the frame odd so that the middle pixel's ray
+    // is the axis itself: there x = y = 0 and phi = atan(0, 0) = 0, so cos theta = 0, dPdu = 0 and
+    // dPdv = pi (-1, 0, 0) in object space; around it the closed form, as above, where dPdu is small.
+    test::TargetScope restore;
+    RenderOptions o;
+    o.width = o.height = 33;
+    o.object = Object::Sphere;
+    o.camera.position[0] = 0;
+    o.camera.position[1] = 4.7f;
+    o.camera.position[2] = 0;
+    const stage::View view = stage::make_view(o);
+    const stage::RayFrame frame(o, view);
+    for (const std::string& target : simd::available_targets()) {
+        std::string error;
+        ASSERT_TRUE(simd::use_target(target, error)) << error;
+        SCOPED_TRACE(target);
+        auto rays = std::make_unique<stage::Rays>();
+        auto hits = std::make_unique<stage::Hits>();
+        stage::camera_rays(frame, 8, 8, 16, 16, 0, *rays);
+        stage::hit(view, Object::Sphere, *rays, *hits);
+        stage::footprint(*rays, 0.01f, -0.01f, *hits);
+        const int pole = (16 - 8) * 16 + (16 - 8);
+        ASSERT_TRUE(hits->mask[pole]);
+        // World (x, y, z) from object (x, y, z) is (x, z, -y); camera space from world by the view.
+        D3 want_dv{-M_PI, 0, 0};
+        const D3 dv_world{want_dv.x, want_dv.z, -want_dv.y};
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(hits->dPdu[c][pole], 0.0f) << c;
+        double len2 = 0;
+        for (int c = 0; c < 3; ++c) len2 += static_cast<double>(hits->dPdv[c][pole]) * hits->dPdv[c][pole];
+        EXPECT_NEAR(std::sqrt(len2), M_PI, 1e-5);
+        const D3 got_dv{hits->dPdv[0][pole], hits->dPdv[1][pole], hits->dPdv[2][pole]};
+        const D3 cam_dv{dot(dv_world, D3{view.right.x, view.right.y, view.right.z}), dot(dv_world, D3{view.up.x, view.up.y, view.up.z}),
+                        dot(dv_world, D3{view.forward.x, view.forward.y, view.forward.z})};
+        EXPECT_NEAR(got_dv.x, cam_dv.x, 1e-5);
+        EXPECT_NEAR(got_dv.y, cam_dv.y, 1e-5);
+        EXPECT_NEAR(got_dv.z, cam_dv.z, 1e-5);
+        EXPECT_EQ(hits->u[pole], 0.0f);
+        for (int l = 0; l < 256; ++l) {
+            ASSERT_TRUE(hits->mask[l]) << "lane " << l;
+            for (int k = 0; k < 6; ++k) ASSERT_TRUE(std::isfinite(hits->foot[k][l])) << "lane " << l << " footprint " << k;
+            // The closed form from the hit's own object-space point.
+            const D3 P{hits->P[0][l], hits->P[1][l], hits->P[2][l]};
+            const D3 to_world = D3{view.right.x, view.right.y, view.right.z} * P.x + D3{view.up.x, view.up.y, view.up.z} * P.y +
+                                D3{view.forward.x, view.forward.y, view.forward.z} * P.z + D3{view.pos.x, view.pos.y, view.pos.z};
+            const D3 po{to_world.x, -to_world.z, to_world.y};
+            const double theta = std::asin(std::min(1.0, po.z)), phi = std::atan2(po.y, po.x);
+            const D3 du_o{-std::cos(theta) * std::sin(phi) * 2 * M_PI, std::cos(theta) * std::cos(phi) * 2 * M_PI, 0};
+            const D3 du_w{du_o.x, du_o.z, -du_o.y};
+            const D3 du_c{dot(du_w, D3{view.right.x, view.right.y, view.right.z}), dot(du_w, D3{view.up.x, view.up.y, view.up.z}),
+                          dot(du_w, D3{view.forward.x, view.forward.y, view.forward.z})};
+            expect_near3(hits->dPdu, l, du_c, 2e-5, "dPdu");
+        }
+    }
+}

@@ -64,8 +64,9 @@ void meet_sphere(const Vec3& o, const Rays& rays, uint8_t* shape, float (*po)[kL
 
 // The sphere's parametrisation at the object-space points of the lanes whose shape is the sphere
 // (1): u = phi / 2pi from the longitude phi in [0, 2pi), v = (theta + pi/2) / pi from the latitude
-// theta, and cos and sin of both; zeros on the other lanes. The one place the hit stage calls
-// trigonometry, all of it the library's own (rsl_math.h), which the lane loops vectorise.
+// theta, and cos and sin of both; zeros on the other lanes. The angles are the library's asin and
+// atan (rsl_math.h, in double, which the lane loops vectorise); their sines and cosines, which only
+// dPdu and dPdv take, come from the point in float.
 void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float* u, float* v, float* ct, float* st, float* cp,
                    float* sp) {
     // One function a loop, so that each vectorises.
@@ -80,19 +81,30 @@ void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float
         u[l] = round ? phi[l] / (2 * kPi) : 0.0f;
         v[l] = round ? (theta[l] + kPi / 2) / kPi : 0.0f;
     }
+    // The angles' sines and cosines from the point itself, in float: sin(asin z) = z and
+    // cos(asin z) = sqrt((1 - z)(1 + z)) (1 - z is exact from 0.5 up, so no cancellation near
+    // the poles; within 1.5 ulp), and (cos phi, sin phi) = (x, y) / |(x, y)|, taken after
+    // dividing by the larger of |x| and |y| so that no square underflows near the pole (within
+    // 2.5 ulp); (1, 0) at the pole itself, where phi = atan(0, 0) = 0.
     for (int l = 0; l < n; ++l) {
-        float s, c;
-        lane::sin_cos(theta[l], s, c);
+        const float z = rsl::clamp(po[2][l], -1.0f, 1.0f);
         const bool round = shape[l] == 1;
-        st[l] = round ? s : 0.0f;
-        ct[l] = round ? c : 0.0f;
+        st[l] = round ? z : 0.0f;
+        ct[l] = round ? std::sqrt((1.0f - z) * (1.0f + z)) : 0.0f;
     }
     for (int l = 0; l < n; ++l) {
-        float s, c;
-        lane::sin_cos(phi[l], s, c);
+        const float x = po[0][l], y = po[1][l];
+        const float ax = std::fabs(x), ay = std::fabs(y);
+        const float m = ax < ay ? ay : ax;
+        const bool pole = !(m > 0.0f);
+        const float k = pole ? 1.0f : m;
+        const float xs = x / k, ys = y / k;
+        const float r = std::sqrt(xs * xs + ys * ys);  // in [1, sqrt 2] off the pole
+        const float rk = pole ? 1.0f : r;
+        const float s = ys / rk, c = xs / rk;
         const bool round = shape[l] == 1;
-        sp[l] = round ? s : 0.0f;
-        cp[l] = round ? c : 0.0f;
+        sp[l] = round & !pole ? s : 0.0f;
+        cp[l] = round ? (pole ? 1.0f : c) : 0.0f;
     }
 }
 

@@ -64,21 +64,4 @@ inline Vec3 normalize(const Vec3& v) noexcept {
     return {nonzero ? s.x / l : 0.0f, nonzero ? s.y / l : 0.0f, nonzero ? s.z / l : 0.0f};
 }
 
-/// rsl::sin(x) and rsl::cos(x) together: both take the same quarter-turn reduction and the same
-/// two polynomials (rsl::detail::sin_or_cos evaluates both and picks one by quadrant), so doing
-/// them once gives both results, bit for bit, at the cost of one.
-inline void sin_cos(float x, float& sine, float& cosine) noexcept {
-    const rsl::detail::QuarterTurns q = rsl::detail::quarter_turns(x);
-    const double s = rsl::detail::sin_quarter(q.r), c = rsl::detail::cos_quarter(q.r);
-    const auto pick = [&](uint32_t quadrant) {
-        const double v = (quadrant & 1u) ? c : s;
-        const float f = static_cast<float>((quadrant & 2u) ? -v : v);
-        const float bounded = f < -1.0f ? -1.0f : (f > 1.0f ? 1.0f : f);
-        return x != x ? x : bounded;
-    };
-    const float sn = pick(q.quadrant & 3u);
-    sine = x == 0.0f ? x : sn;
-    cosine = pick((q.quadrant + 1u) & 3u);  // cos(x) = sin(x + pi/2)
-}
-
 }  // namespace mortar::render::stage::lane
