@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "runtime/render/pipeline.h"
+#include "runtime/render/stages/lane_math.h"
 #include "runtime/simd.h"
 #include "tests/runtime/simd_test_util.h"
 
@@ -452,4 +454,36 @@ TEST(PipelineStages, AtThePoleTheSphereTangentsStayFiniteAndTheClosedForm) {
             expect_near3(hits->dPdu, l, du_c, 2e-5, "dPdu");
         }
     }
+}
+
+TEST(PipelineStages, NormalizesShortFormHasItsBitsWhereverTheLengthIsOrdinary) {
+    // lane::normalize_ordinary, which the ray and hit stages take for a grid whose every length
+    // is ordinary, against lane::normalize (rsl::normalize's rules) and against double; and
+    // ordinary_length refuses what only the long form handles (tiny, huge, zero, NaN, infinite).
+    uint32_t state = 12345;
+    const auto next = [&]() {
+        state = state * 1664525u + 1013904223u;
+        return state;
+    };
+    int ordinary = 0;
+    for (int k = 0; k < 200000; ++k) {
+        // Components of every magnitude and sign, from their bits.
+        rsl::Vec3 v;
+        for (int c = 0; c < 3; ++c) v[c] = std::bit_cast<float>(next());
+        if (k % 2 == 0)
+            for (int c = 0; c < 3; ++c) v[c] = std::ldexp(static_cast<float>(next() % 2000001) / 1e6f - 1.0f, k % 40 - 20);
+        if (!render::stage::lane::ordinary_length(v)) continue;
+        ++ordinary;
+        const rsl::Vec3 a = render::stage::lane::normalize_ordinary(v), b = render::stage::lane::normalize(v);
+        const double len = std::sqrt(static_cast<double>(v.x) * v.x + static_cast<double>(v.y) * v.y + static_cast<double>(v.z) * v.z);
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_EQ(std::bit_cast<uint32_t>(a[c]), std::bit_cast<uint32_t>(b[c])) << k << " " << c;
+            ASSERT_NEAR(a[c], v[c] / len, 4e-7) << k << " " << c;
+        }
+    }
+    EXPECT_GT(ordinary, 90000);
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    for (const rsl::Vec3& v : {rsl::Vec3(0.0f), rsl::Vec3(1e-30f, 0, 0), rsl::Vec3(3e19f, 3e19f, 0), rsl::Vec3(inf, 0, 0),
+                               rsl::Vec3(nan, 1, 1), rsl::Vec3(1e-20f, 1e-20f, 1e-20f)})
+        EXPECT_FALSE(render::stage::lane::ordinary_length(v)) << v.x << " " << v.y << " " << v.z;
 }

@@ -164,26 +164,40 @@ void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po
             }
     } else {
         // The sphere's lanes: its normal, and dPdu and dPdv from the angles; the ground's are flat.
+        // Both normalisations in normalize's short form when every lane's length is ordinary
+        // (the same bits; checked per grid, since a miss's point may be anything).
         alignas(64) float nrm[3][kLanes];
-        for (int l = 0; l < n; ++l) {
-            const Vec3 p = lane::normalize(Vec3(po[0][l], po[1][l], po[2][l]));
-            nrm[0][l] = p.x;
-            nrm[1][l] = p.y;
-            nrm[2][l] = p.z;
-        }
+        int odd = 0;
+        for (int l = 0; l < n; ++l) odd |= lane::ordinary_length(Vec3(po[0][l], po[1][l], po[2][l])) ? 0 : 1;
+        const auto unit_points = [&](auto&& normalize) {
+            for (int l = 0; l < n; ++l) {
+                const Vec3 p = normalize(Vec3(po[0][l], po[1][l], po[2][l]));
+                nrm[0][l] = p.x;
+                nrm[1][l] = p.y;
+                nrm[2][l] = p.z;
+            }
+        };
+        if (odd) unit_points([](const Vec3& v) { return lane::normalize(v); });
+        else unit_points([](const Vec3& v) { return lane::normalize_ordinary(v); });
+        odd = 0;
         for (int l = 0; l < n; ++l) {
             const Vec3 q = lane::transform_normal_by_inverse(ofc, Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
             nrm[0][l] = q.x;
             nrm[1][l] = q.y;
             nrm[2][l] = q.z;
+            odd |= lane::ordinary_length(q) ? 0 : 1;
         }
-        for (int l = 0; l < n; ++l) {
-            const bool round = shape[l] == kSphere;
-            const Vec3 N = lane::normalize(Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
-            out.N[0][l] = round ? N.x : flat_n.x;
-            out.N[1][l] = round ? N.y : flat_n.y;
-            out.N[2][l] = round ? N.z : flat_n.z;
-        }
+        const auto unit_normals = [&](auto&& normalize) {
+            for (int l = 0; l < n; ++l) {
+                const bool round = shape[l] == kSphere;
+                const Vec3 N = normalize(Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
+                out.N[0][l] = round ? N.x : flat_n.x;
+                out.N[1][l] = round ? N.y : flat_n.y;
+                out.N[2][l] = round ? N.z : flat_n.z;
+            }
+        };
+        if (odd) unit_normals([](const Vec3& v) { return lane::normalize(v); });
+        else unit_normals([](const Vec3& v) { return lane::normalize_ordinary(v); });
         for (int l = 0; l < n; ++l) {
             const bool round = shape[l] == kSphere;
             out.u[l] = round ? su[l] : out.u[l];

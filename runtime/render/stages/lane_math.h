@@ -64,4 +64,18 @@ inline Vec3 normalize(const Vec3& v) noexcept {
     return {nonzero ? s.x / l : 0.0f, nonzero ? s.y / l : 0.0f, nonzero ? s.z / l : 0.0f};
 }
 
+/// True if v's squared length (summed as normalize sums it) is a normal float, where normalize is
+/// v / sqrt of it and normalize_ordinary gives the same bits.
+inline bool ordinary_length(const Vec3& v) noexcept {
+    const float d = v.x * v.x + v.y * v.y + v.z * v.z;
+    return (d >= FLT_MIN) & (d <= FLT_MAX);
+}
+
+/// normalize without its rescaling of tiny and huge vectors: for a grid whose every vector has an
+/// ordinary_length (checked first, per grid), the same bits for half normalize's divisions.
+inline Vec3 normalize_ordinary(const Vec3& v) noexcept {
+    const float l = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+    return {v.x / l, v.y / l, v.z / l};
+}
+
 }  // namespace mortar::render::stage::lane

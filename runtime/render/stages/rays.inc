@@ -25,14 +25,27 @@ void camera_rays(const RayFrame& f, int x0, int y0, int tw, int th, int sample, 
             out.film_y[l] = py + (syf + out.jy[l]) / fsy;
         }
     }
-    // The image-plane point through the film position, then the normalised direction to it.
+    // The image-plane point through the film position, then the normalised direction to it (in
+    // normalize's short form when every lane's length is ordinary, as it is but for absurd frames).
+    int odd = 0;
     for (int l = 0; l < lanes; ++l) {
         const float fx = out.film_x[l] / fw, fy = out.film_y[l] / fh;
         const float cx = (2 * fx - 1) * f.scale * f.ax;
         const float cy = (1 - 2 * fy) * f.scale / f.ay;
-        const Vec3 dir = lane::normalize(f.forward + f.right * cx + f.up * cy);
-        out.d[0][l] = dir.x;
-        out.d[1][l] = dir.y;
-        out.d[2][l] = dir.z;
+        const Vec3 q = f.forward + f.right * cx + f.up * cy;
+        out.d[0][l] = q.x;
+        out.d[1][l] = q.y;
+        out.d[2][l] = q.z;
+        odd |= lane::ordinary_length(q) ? 0 : 1;
     }
+    const auto unit = [&](auto&& normalize) {
+        for (int l = 0; l < lanes; ++l) {
+            const Vec3 dir = normalize(Vec3(out.d[0][l], out.d[1][l], out.d[2][l]));
+            out.d[0][l] = dir.x;
+            out.d[1][l] = dir.y;
+            out.d[2][l] = dir.z;
+        }
+    };
+    if (odd) unit([](const Vec3& q) { return lane::normalize(q); });
+    else unit([](const Vec3& q) { return lane::normalize_ordinary(q); });
 }
