@@ -1,9 +1,11 @@
 // The renderer's stages (runtime/render/pipeline.h) against hand geometry computed here in double:
 // the camera rays, the sphere's and the square's hits (P, N, u, v, dPdu, dPdv), and the film's
 // box and gaussian weights; on every SIMD target the machine has.
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -11,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "runtime/render/pipeline.h"
+#include "runtime/render/stages/lane_math.h"
 #include "runtime/simd.h"
 #include "tests/runtime/simd_test_util.h"
 
@@ -331,4 +334,156 @@ TEST(PipelineStages, FilmAveragesTheBoxAndNormalisesTheGaussian) {
     EXPECT_NEAR(out.rgb[3 * (8 * 16 + 9)], 2.0 * w1 / sum_right, 1e-6);
     EXPECT_NEAR(out.rgb[3 * (8 * 16 + 10)], 0.0, 1e-6) << "two pixels away is beyond the radius";
     EXPECT_EQ(out.rgb[0], -1.0f) << "the apron is not written";
+}
+
+TEST(PipelineStages, ABlockProvedToMissTheSphereHasNoRayThatMeetsIt) {
+    // Every block of pixels that block_misses_sphere clears, under several cameras, aspects and
+    // block sizes (the box's 16x16 tiles and the gaussian's 16x16 grids around 12x12 cores), has
+    // no lane of any jittered sample that the hit stage finds on the sphere. And the bound is not
+    // idle: at ordinary fields of view it clears most of the blocks that no ray meets (all but
+    // those near the outline).
+    struct Case {
+        int width, height;
+        float pos[3], look[3], fov;
+    };
+    const Case cases[] = {{256, 256, {0, 0, -4.7f}, {0, 0, 0}, 30},
+                          {240, 120, {0, 0, -4.7f}, {0, 0, 0}, 30},
+                          {90, 200, {2, 1, -3}, {0.3f, 0, 0}, 60},
+                          {128, 128, {0, 0, -1.4f}, {0, 0, 0}, 100},
+                          {200, 200, {0, 6, -9}, {1.5f, 0, 0}, 20}};
+    int cleared_somewhere = 0;
+    for (const Case& c : cases) {
+        RenderOptions o;
+        o.width = c.width;
+        o.height = c.height;
+        o.spp = 4;
+        o.jitter = true;
+        std::copy(c.pos, c.pos + 3, o.camera.position);
+        std::copy(c.look, c.look + 3, o.camera.look_at);
+        o.camera.fov = c.fov;
+        const stage::View view = stage::make_view(o);
+        const stage::RayFrame frame(o, view);
+        auto rays = std::make_unique<stage::Rays>();
+        auto hits = std::make_unique<stage::Hits>();
+        for (const int step : {16, 12}) {
+            const int reach = step == 12 ? 2 : 0;  // the gaussian's apron
+            int empty = 0, cleared = 0;
+            for (int by = 0; by < o.height; by += step)
+                for (int bx = 0; bx < o.width; bx += step) {
+                    const int x0 = std::max(0, bx - reach), y0 = std::max(0, by - reach);
+                    const int tw = std::min(o.width, bx + step + reach) - x0, th = std::min(o.height, by + step + reach) - y0;
+                    const bool proved = stage::block_misses_sphere(frame, view.pos, x0, y0, tw, th);
+                    bool any = false;
+                    for (int sample = 0; sample < o.spp; ++sample) {
+                        stage::camera_rays(frame, x0, y0, tw, th, sample, *rays);
+                        stage::hit(view, Object::Sphere, *rays, *hits);
+                        any = any || hits->any;
+                    }
+                    ASSERT_FALSE(proved && any) << c.width << "x" << c.height << " block at " << x0 << ", " << y0;
+                    empty += any ? 0 : 1;
+                    cleared += proved ? 1 : 0;
+                }
+            // (At a 100-degree field a block spans 20 degrees, and a cone round it is loose.)
+            if (c.fov <= 60) {
+                EXPECT_GE(cleared, empty * 7 / 10) << c.width << "x" << c.height << " step " << step << ": " << empty << " empty";
+            }
+            cleared_somewhere += cleared;
+        }
+    }
+    EXPECT_GT(cleared_somewhere, 100);
+    // From inside the sphere every ray meets it, and nothing is cleared.
+    RenderOptions inside;
+    inside.camera.position[2] = -0.5f;
+    const stage::View view = stage::make_view(inside);
+    const stage::RayFrame frame(inside, view);
+    for (int y0 = 0; y0 < inside.height; y0 += 16)
+        for (int x0 = 0; x0 < inside.width; x0 += 16) ASSERT_FALSE(stage::block_misses_sphere(frame, view.pos, x0, y0, 16, 16));
+}
+
+TEST(PipelineStages, AtThePoleTheSphereTangentsStayFiniteAndTheClosedForm) {
+    // The camera over the pole (world +y, object +z), the frame odd so that the middle pixel's ray
+    // is the axis itself: there x = y = 0 and phi = atan(0, 0) = 0, so cos theta = 0, dPdu = 0 and
+    // dPdv = pi (-1, 0, 0) in object space; around it the closed form, as above, where dPdu is small.
+    test::TargetScope restore;
+    RenderOptions o;
+    o.width = o.height = 33;
+    o.object = Object::Sphere;
+    o.camera.position[0] = 0;
+    o.camera.position[1] = 4.7f;
+    o.camera.position[2] = 0;
+    const stage::View view = stage::make_view(o);
+    const stage::RayFrame frame(o, view);
+    for (const std::string& target : simd::available_targets()) {
+        std::string error;
+        ASSERT_TRUE(simd::use_target(target, error)) << error;
+        SCOPED_TRACE(target);
+        auto rays = std::make_unique<stage::Rays>();
+        auto hits = std::make_unique<stage::Hits>();
+        stage::camera_rays(frame, 8, 8, 16, 16, 0, *rays);
+        stage::hit(view, Object::Sphere, *rays, *hits);
+        stage::footprint(*rays, 0.01f, -0.01f, *hits);
+        const int pole = (16 - 8) * 16 + (16 - 8);
+        ASSERT_TRUE(hits->mask[pole]);
+        // World (x, y, z) from object (x, y, z) is (x, z, -y); camera space from world by the view.
+        D3 want_dv{-M_PI, 0, 0};
+        const D3 dv_world{want_dv.x, want_dv.z, -want_dv.y};
+        for (int c = 0; c < 3; ++c) EXPECT_EQ(hits->dPdu[c][pole], 0.0f) << c;
+        double len2 = 0;
+        for (int c = 0; c < 3; ++c) len2 += static_cast<double>(hits->dPdv[c][pole]) * hits->dPdv[c][pole];
+        EXPECT_NEAR(std::sqrt(len2), M_PI, 1e-5);
+        const D3 got_dv{hits->dPdv[0][pole], hits->dPdv[1][pole], hits->dPdv[2][pole]};
+        const D3 cam_dv{dot(dv_world, D3{view.right.x, view.right.y, view.right.z}), dot(dv_world, D3{view.up.x, view.up.y, view.up.z}),
+                        dot(dv_world, D3{view.forward.x, view.forward.y, view.forward.z})};
+        EXPECT_NEAR(got_dv.x, cam_dv.x, 1e-5);
+        EXPECT_NEAR(got_dv.y, cam_dv.y, 1e-5);
+        EXPECT_NEAR(got_dv.z, cam_dv.z, 1e-5);
+        EXPECT_EQ(hits->u[pole], 0.0f);
+        for (int l = 0; l < 256; ++l) {
+            ASSERT_TRUE(hits->mask[l]) << "lane " << l;
+            for (int k = 0; k < 6; ++k) ASSERT_TRUE(std::isfinite(hits->foot[k][l])) << "lane " << l << " footprint " << k;
+            // The closed form from the hit's own object-space point.
+            const D3 P{hits->P[0][l], hits->P[1][l], hits->P[2][l]};
+            const D3 to_world = D3{view.right.x, view.right.y, view.right.z} * P.x + D3{view.up.x, view.up.y, view.up.z} * P.y +
+                                D3{view.forward.x, view.forward.y, view.forward.z} * P.z + D3{view.pos.x, view.pos.y, view.pos.z};
+            const D3 po{to_world.x, -to_world.z, to_world.y};
+            const double theta = std::asin(std::min(1.0, po.z)), phi = std::atan2(po.y, po.x);
+            const D3 du_o{-std::cos(theta) * std::sin(phi) * 2 * M_PI, std::cos(theta) * std::cos(phi) * 2 * M_PI, 0};
+            const D3 du_w{du_o.x, du_o.z, -du_o.y};
+            const D3 du_c{dot(du_w, D3{view.right.x, view.right.y, view.right.z}), dot(du_w, D3{view.up.x, view.up.y, view.up.z}),
+                          dot(du_w, D3{view.forward.x, view.forward.y, view.forward.z})};
+            expect_near3(hits->dPdu, l, du_c, 2e-5, "dPdu");
+        }
+    }
+}
+
+TEST(PipelineStages, NormalizesShortFormHasItsBitsWhereverTheLengthIsOrdinary) {
+    // lane::normalize_ordinary, which the ray and hit stages take for a grid whose every length
+    // is ordinary, against lane::normalize (rsl::normalize's rules) and against double; and
+    // ordinary_length refuses what only the long form handles (tiny, huge, zero, NaN, infinite).
+    uint32_t state = 12345;
+    const auto next = [&]() {
+        state = state * 1664525u + 1013904223u;
+        return state;
+    };
+    int ordinary = 0;
+    for (int k = 0; k < 200000; ++k) {
+        // Components of every magnitude and sign, from their bits.
+        rsl::Vec3 v;
+        for (int c = 0; c < 3; ++c) v[c] = std::bit_cast<float>(next());
+        if (k % 2 == 0)
+            for (int c = 0; c < 3; ++c) v[c] = std::ldexp(static_cast<float>(next() % 2000001) / 1e6f - 1.0f, k % 40 - 20);
+        if (!render::stage::lane::ordinary_length(v)) continue;
+        ++ordinary;
+        const rsl::Vec3 a = render::stage::lane::normalize_ordinary(v), b = render::stage::lane::normalize(v);
+        const double len = std::sqrt(static_cast<double>(v.x) * v.x + static_cast<double>(v.y) * v.y + static_cast<double>(v.z) * v.z);
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_EQ(std::bit_cast<uint32_t>(a[c]), std::bit_cast<uint32_t>(b[c])) << k << " " << c;
+            ASSERT_NEAR(a[c], v[c] / len, 4e-7) << k << " " << c;
+        }
+    }
+    EXPECT_GT(ordinary, 90000);
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    for (const rsl::Vec3& v : {rsl::Vec3(0.0f), rsl::Vec3(1e-30f, 0, 0), rsl::Vec3(3e19f, 3e19f, 0), rsl::Vec3(inf, 0, 0),
+                               rsl::Vec3(nan, 1, 1), rsl::Vec3(1e-20f, 1e-20f, 1e-20f)})
+        EXPECT_FALSE(render::stage::lane::ordinary_length(v)) << v.x << " " << v.y << " " << v.z;
 }

@@ -64,8 +64,9 @@ void meet_sphere(const Vec3& o, const Rays& rays, uint8_t* shape, float (*po)[kL
 
 // The sphere's parametrisation at the object-space points of the lanes whose shape is the sphere
 // (1): u = phi / 2pi from the longitude phi in [0, 2pi), v = (theta + pi/2) / pi from the latitude
-// theta, and cos and sin of both; zeros on the other lanes. The one place the hit stage calls
-// trigonometry, all of it the library's own (rsl_math.h), which the lane loops vectorise.
+// theta, and cos and sin of both; zeros on the other lanes. The angles are the library's asin and
+// atan (rsl_math.h, in double, which the lane loops vectorise); their sines and cosines, which only
+// dPdu and dPdv take, come from the point in float.
 void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float* u, float* v, float* ct, float* st, float* cp,
                    float* sp) {
     // One function a loop, so that each vectorises.
@@ -80,19 +81,30 @@ void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float
         u[l] = round ? phi[l] / (2 * kPi) : 0.0f;
         v[l] = round ? (theta[l] + kPi / 2) / kPi : 0.0f;
     }
+    // The angles' sines and cosines from the point itself, in float: sin(asin z) = z and
+    // cos(asin z) = sqrt((1 - z)(1 + z)) (1 - z is exact from 0.5 up, so no cancellation near
+    // the poles; within 1.5 ulp), and (cos phi, sin phi) = (x, y) / |(x, y)|, taken after
+    // dividing by the larger of |x| and |y| so that no square underflows near the pole (within
+    // 2.5 ulp); (1, 0) at the pole itself, where phi = atan(0, 0) = 0.
     for (int l = 0; l < n; ++l) {
-        float s, c;
-        lane::sin_cos(theta[l], s, c);
+        const float z = rsl::clamp(po[2][l], -1.0f, 1.0f);
         const bool round = shape[l] == 1;
-        st[l] = round ? s : 0.0f;
-        ct[l] = round ? c : 0.0f;
+        st[l] = round ? z : 0.0f;
+        ct[l] = round ? std::sqrt((1.0f - z) * (1.0f + z)) : 0.0f;
     }
     for (int l = 0; l < n; ++l) {
-        float s, c;
-        lane::sin_cos(phi[l], s, c);
+        const float x = po[0][l], y = po[1][l];
+        const float ax = std::fabs(x), ay = std::fabs(y);
+        const float m = ax < ay ? ay : ax;
+        const bool pole = !(m > 0.0f);
+        const float k = pole ? 1.0f : m;
+        const float xs = x / k, ys = y / k;
+        const float r = std::sqrt(xs * xs + ys * ys);  // in [1, sqrt 2] off the pole
+        const float rk = pole ? 1.0f : r;
+        const float s = ys / rk, c = xs / rk;
         const bool round = shape[l] == 1;
-        sp[l] = round ? s : 0.0f;
-        cp[l] = round ? c : 0.0f;
+        sp[l] = round & !pole ? s : 0.0f;
+        cp[l] = round ? (pole ? 1.0f : c) : 0.0f;
     }
 }
 
@@ -152,26 +164,40 @@ void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po
             }
     } else {
         // The sphere's lanes: its normal, and dPdu and dPdv from the angles; the ground's are flat.
+        // Both normalisations in normalize's short form when every lane's length is ordinary
+        // (the same bits; checked per grid, since a miss's point may be anything).
         alignas(64) float nrm[3][kLanes];
-        for (int l = 0; l < n; ++l) {
-            const Vec3 p = rsl::normalize(Vec3(po[0][l], po[1][l], po[2][l]));
-            nrm[0][l] = p.x;
-            nrm[1][l] = p.y;
-            nrm[2][l] = p.z;
-        }
+        int odd = 0;
+        for (int l = 0; l < n; ++l) odd |= lane::ordinary_length(Vec3(po[0][l], po[1][l], po[2][l])) ? 0 : 1;
+        const auto unit_points = [&](auto&& normalize) {
+            for (int l = 0; l < n; ++l) {
+                const Vec3 p = normalize(Vec3(po[0][l], po[1][l], po[2][l]));
+                nrm[0][l] = p.x;
+                nrm[1][l] = p.y;
+                nrm[2][l] = p.z;
+            }
+        };
+        if (odd) unit_points([](const Vec3& v) { return lane::normalize(v); });
+        else unit_points([](const Vec3& v) { return lane::normalize_ordinary(v); });
+        odd = 0;
         for (int l = 0; l < n; ++l) {
             const Vec3 q = lane::transform_normal_by_inverse(ofc, Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
             nrm[0][l] = q.x;
             nrm[1][l] = q.y;
             nrm[2][l] = q.z;
+            odd |= lane::ordinary_length(q) ? 0 : 1;
         }
-        for (int l = 0; l < n; ++l) {
-            const bool round = shape[l] == kSphere;
-            const Vec3 N = rsl::normalize(Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
-            out.N[0][l] = round ? N.x : flat_n.x;
-            out.N[1][l] = round ? N.y : flat_n.y;
-            out.N[2][l] = round ? N.z : flat_n.z;
-        }
+        const auto unit_normals = [&](auto&& normalize) {
+            for (int l = 0; l < n; ++l) {
+                const bool round = shape[l] == kSphere;
+                const Vec3 N = normalize(Vec3(nrm[0][l], nrm[1][l], nrm[2][l]));
+                out.N[0][l] = round ? N.x : flat_n.x;
+                out.N[1][l] = round ? N.y : flat_n.y;
+                out.N[2][l] = round ? N.z : flat_n.z;
+            }
+        };
+        if (odd) unit_normals([](const Vec3& v) { return lane::normalize(v); });
+        else unit_normals([](const Vec3& v) { return lane::normalize_ordinary(v); });
         for (int l = 0; l < n; ++l) {
             const bool round = shape[l] == kSphere;
             out.u[l] = round ? su[l] : out.u[l];
@@ -288,15 +314,15 @@ void footprint(const Rays& rays, float cell_x, float cell_y, Hits& h) {
         const Vec3 Ng(h.Ng[0][l], h.Ng[1][l], h.Ng[2][l]);
         const Vec3 dPdu(h.dPdu[0][l], h.dPdu[1][l], h.dPdu[2][l]);
         const Vec3 dPdv(h.dPdv[0][l], h.dPdv[1][l], h.dPdv[2][l]);
-        const Vec3 d = P * rsl::safe_div(1.0f, P.z);
-        const float nd = rsl::dot(Ng, d);
-        const float a = rsl::dot(dPdu, dPdu), b = rsl::dot(dPdu, dPdv), c = rsl::dot(dPdv, dPdv);
+        const Vec3 d = P * lane::safe_div(1.0f, P.z);
+        const float nd = lane::dot(Ng, d);
+        const float a = lane::dot(dPdu, dPdu), b = lane::dot(dPdu, dPdv), c = lane::dot(dPdv, dPdv);
         const float det = a * c - b * b;
         const bool solvable = det > 1e-12f * a * c;
-        const Vec3 dPx = (ex - d * rsl::safe_div(rsl::dot(Ng, ex), nd)) * P.z;
-        const Vec3 dPy = (ey - d * rsl::safe_div(rsl::dot(Ng, ey), nd)) * P.z;
-        const float pux = rsl::dot(dPdu, dPx), pvx = rsl::dot(dPdv, dPx);
-        const float puy = rsl::dot(dPdu, dPy), pvy = rsl::dot(dPdv, dPy);
+        const Vec3 dPx = (ex - d * lane::safe_div(lane::dot(Ng, ex), nd)) * P.z;
+        const Vec3 dPy = (ey - d * lane::safe_div(lane::dot(Ng, ey), nd)) * P.z;
+        const float pux = lane::dot(dPdu, dPx), pvx = lane::dot(dPdv, dPx);
+        const float puy = lane::dot(dPdu, dPy), pvy = lane::dot(dPdv, dPy);
         const float ux = bound(solvable ? (c * pux - b * pvx) / det : a > 0 ? pux / a : 1.0f);
         const float vx = bound(solvable ? (a * pvx - b * pux) / det : c > 0 ? pvx / c : 1.0f);
         const float uy = bound(solvable ? (c * puy - b * pvy) / det : a > 0 ? puy / a : 1.0f);

@@ -64,21 +64,18 @@ inline Vec3 normalize(const Vec3& v) noexcept {
     return {nonzero ? s.x / l : 0.0f, nonzero ? s.y / l : 0.0f, nonzero ? s.z / l : 0.0f};
 }
 
-/// rsl::sin(x) and rsl::cos(x) together: both take the same quarter-turn reduction and the same
-/// two polynomials (rsl::detail::sin_or_cos evaluates both and picks one by quadrant), so doing
-/// them once gives both results, bit for bit, at the cost of one.
-inline void sin_cos(float x, float& sine, float& cosine) noexcept {
-    const rsl::detail::QuarterTurns q = rsl::detail::quarter_turns(x);
-    const double s = rsl::detail::sin_quarter(q.r), c = rsl::detail::cos_quarter(q.r);
-    const auto pick = [&](uint32_t quadrant) {
-        const double v = (quadrant & 1u) ? c : s;
-        const float f = static_cast<float>((quadrant & 2u) ? -v : v);
-        const float bounded = f < -1.0f ? -1.0f : (f > 1.0f ? 1.0f : f);
-        return x != x ? x : bounded;
-    };
-    const float sn = pick(q.quadrant & 3u);
-    sine = x == 0.0f ? x : sn;
-    cosine = pick((q.quadrant + 1u) & 3u);  // cos(x) = sin(x + pi/2)
+/// True if v's squared length (summed as normalize sums it) is a normal float, where normalize is
+/// v / sqrt of it and normalize_ordinary gives the same bits.
+inline bool ordinary_length(const Vec3& v) noexcept {
+    const float d = v.x * v.x + v.y * v.y + v.z * v.z;
+    return (d >= FLT_MIN) & (d <= FLT_MAX);
+}
+
+/// normalize without its rescaling of tiny and huge vectors: for a grid whose every vector has an
+/// ordinary_length (checked first, per grid), the same bits for half normalize's divisions.
+inline Vec3 normalize_ordinary(const Vec3& v) noexcept {
+    const float l = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+    return {v.x / l, v.y / l, v.z / l};
 }
 
 }  // namespace mortar::render::stage::lane
