@@ -24,7 +24,8 @@ struct Bound {
 };
 
 // The globals the shader uses and what each holds, looked up once per grid (by name, through the
-// VM), so that a tile only writes numbers.
+// VM), so that a tile only writes numbers. A constant the shader overwrites before it reads it
+// (Ci and Oi, as a rule) is left out: the value would never be seen.
 std::vector<Bound> bind_plan(Vm& vm, int w, int h) {
     const float du = w > 1 ? 1.0f / static_cast<float>(w - 1) : 1.0f;
     const float dv = h > 1 ? 1.0f / static_cast<float>(h - 1) : 1.0f;
@@ -48,7 +49,7 @@ std::vector<Bound> bind_plan(Vm& vm, int w, int h) {
     for (const Default& d : defaults) {
         Bound b;
         b.storage = vm.global(d.name);
-        if (!b.storage) continue;
+        if (!b.storage || (d.fill == Fill::Constant && vm.global_overwritten(d.name))) continue;
         b.varying = vm.global_is_varying(d.name);
         for (const auto& gl : vm.program().globals)
             if (vm.program().str(gl.name) == d.name) b.comps = bc::components(vm.program().regs[gl.reg].kind);
@@ -67,7 +68,9 @@ void bind_globals(const std::vector<Bound>& plan, const float* u, const float* v
         const size_t stride = b.varying ? static_cast<size_t>(kGridSize) : 1;
         auto component = [&](int c) { return g + static_cast<size_t>(c) * stride; };
         auto fill = [&](int c, float x) { std::fill(component(c), component(c) + lanes, x); };
-        auto copy = [&](int c, const float* from) { std::copy(from, from + lanes, component(c)); };
+        auto copy = [&](int c, const float* from) {
+            if (from != component(c)) std::copy(from, from + lanes, component(c));  // u and v are built in place
+        };
         switch (b.fill) {
         case Fill::U: copy(0, u); break;
         case Fill::V: copy(0, v); break;
@@ -148,19 +151,23 @@ bool run_grid(const bc::Program& program, const GridOptions& opt, GridResult& re
     const float su = opt.width > 1 ? 1.0f / static_cast<float>(opt.width - 1) : 0.0f;
     const float sv = opt.height > 1 ? 1.0f / static_cast<float>(opt.height - 1) : 0.0f;
     const std::vector<Bound> plan = bind_plan(*vm, opt.width, opt.height);
+    // A tile's u and v are built straight into the shader's varying u and v where it has them
+    // (the other globals are filled from there), else into a buffer of the runner's.
     std::array<float, kGridSize> tile_u{}, tile_v{};
+    float* const u_at = vm->global_is_varying("u") ? vm->global("u") : tile_u.data();
+    float* const v_at = vm->global_is_varying("v") ? vm->global("v") : tile_v.data();
     uint32_t tile_index = 0;
     for (int ty = 0; ty < opt.height; ty += opt.tile_height) {
         for (int tx = 0; tx < opt.width; tx += opt.tile_width) {
             int w = std::min(opt.tile_width, opt.width - tx);
             int h = std::min(opt.tile_height, opt.height - ty);
             // u depends on the column only: one row of it, copied to every row; v is one value a row.
-            for (int i = 0; i < w; ++i) tile_u[static_cast<size_t>(i)] = static_cast<float>(tx + i) * su;
+            for (int i = 0; i < w; ++i) u_at[i] = static_cast<float>(tx + i) * su;
             for (int j = 0; j < h; ++j) {
-                if (j > 0) std::copy_n(tile_u.data(), w, tile_u.data() + j * w);
-                std::fill_n(tile_v.data() + j * w, w, static_cast<float>(ty + j) * sv);
+                if (j > 0) std::copy_n(u_at, w, u_at + j * w);
+                std::fill_n(v_at + j * w, w, static_cast<float>(ty + j) * sv);
             }
-            bind_globals(plan, tile_u.data(), tile_v.data(), w * h);
+            bind_globals(plan, u_at, v_at, w * h);
             vm->clear_params();
             for (const auto& [name, values] : opt.params) {
                 if (!vm->set_param(name, values.data(), values.size())) {

@@ -86,6 +86,10 @@ struct Vm::Impl {
     template <bool Profile> bool run_loop(vmi::Exec& x, std::string& error);
     void finish_profiled_run(int64_t start_cpu_ns, uint64_t start_read_ticks);
 
+    // Per entry of prog.globals: written at every running lane on every path before any read.
+    std::vector<bool> overwritten;
+    void find_overwritten_globals();
+
     float* reg(uint32_t r) { return arena.data() + offset[r]; }
     bool prepare(std::string& error);
     void reset_constants();
@@ -316,12 +320,15 @@ bool push_frame(Exec& x, FrameKind kind) {
         x.error = "control statements nested too deeply at run time";
         return false;
     }
-    Frame f;
+    Frame& f = x.frames.emplace_back();
     f.kind = kind;
     std::memcpy(f.saved.data(), x.mask, N);
-    std::memset(f.extra.data(), 0, N);
-    std::memset(f.broken.data(), 0, N);
-    x.frames.push_back(f);
+    f.saved_count = x.count;
+    f.counted = true;
+    if (kind != FrameKind::If) {  // an If's `extra` is IFV's to write, and no If reads `broken`
+        std::memset(f.extra.data(), 0, N);
+        std::memset(f.broken.data(), 0, N);
+    }
     return true;
 }
 
@@ -338,52 +345,20 @@ void k_jmp(Exec& x, const PInstr& in) { x.pc = in.raw[0]; }
 void k_brf(Exec& x, const PInstr& in) {
     if (in.p[0][0] == 0.0f) x.pc = in.raw[1];
 }
-void k_ifv(Exec& x, const PInstr& in) {
-    if (!push_frame(x, FrameKind::If)) return;
-    Frame& f = x.frames.back();
-    const float* c = in.p[0];
-    if (in.varying[0]) {
-        for (int i = 0; i < x.n; ++i) {
-            const uint8_t on = x.mask[i] & static_cast<uint8_t>(c[i] != 0.0f);
-            f.extra[static_cast<size_t>(i)] = on;
-            x.mask[i] = on;
-        }
-    } else {
-        const uint8_t taken = c[0] != 0.0f;
-        for (int i = 0; i < x.n; ++i) {
-            const uint8_t on = x.mask[i] & taken;
-            f.extra[static_cast<size_t>(i)] = on;
-            x.mask[i] = on;
-        }
-    }
-    x.recount();
-    if (x.count == 0) x.pc = in.raw[1];
-}
-void k_elsev(Exec& x, const PInstr& in) {
-    Frame* f = top(x, FrameKind::If);
-    if (!f) return;
-    for (int i = 0; i < x.n; ++i) x.mask[i] = f->saved[static_cast<size_t>(i)] && !f->extra[static_cast<size_t>(i)];
-    x.recount();
-    if (x.count == 0) x.pc = in.raw[0];
-}
-void k_pop_restore(Exec& x, FrameKind kind) {
-    Frame* f = top(x, kind);
-    if (!f) return;
-    std::memcpy(x.mask, f->saved.data(), N);
-    x.frames.pop_back();
-    x.recount();
-}
-void k_endifv(Exec& x, const PInstr&) { k_pop_restore(x, FrameKind::If); }
+// The mask kernels, built once per SIMD target (runtime/mask_loops.inc).
+#define MORTAR_PER_TARGET_FILE "runtime/mask_loops.inc"
+#define MORTAR_PER_TARGET_PREFIX masks
+#include "runtime/per_target.h"
+
+/// The build of mask kernel `fn` for the SIMD target in use.
+#ifdef MORTAR_LANES_X86
+#define MORTAR_MASK_KERNEL(fn) mask_kernel({&masks_scalar::fn, &masks_sse4::fn, &masks_avx2::fn, &masks_avx512::fn})
+#else
+#define MORTAR_MASK_KERNEL(fn) mask_kernel({&masks_scalar::fn, &masks_scalar::fn, &masks_scalar::fn, &masks_scalar::fn})
+#endif
+Kernel mask_kernel(std::array<Kernel, simd::kTargets> builds) { return builds[static_cast<size_t>(simd::target_index())]; }
+
 void k_loopv(Exec& x, const PInstr&) { push_frame(x, FrameKind::Loop); }
-void k_looptest(Exec& x, const PInstr& in) {
-    const float* c = in.p[0];
-    if (in.varying[0])
-        for (int i = 0; i < x.n; ++i) x.mask[i] = x.mask[i] & static_cast<uint8_t>(c[i] != 0.0f);
-    else
-        for (int i = 0; i < x.n; ++i) x.mask[i] = x.mask[i] & static_cast<uint8_t>(c[0] != 0.0f);
-    x.recount();
-    if (x.count == 0) x.pc = in.raw[1];
-}
 // The running lanes leave (break) or skip to the next iteration of (continue) the n-th innermost
 // loop: every frame inside it forgets them, so they reappear only where that loop says.
 void leave(Exec& x, uint32_t n, bool is_continue, FrameKind until) {
@@ -403,6 +378,7 @@ void leave(Exec& x, uint32_t n, bool is_continue, FrameKind until) {
             x.recount();
             return;
         }
+        f.counted = false;
         for (int i = 0; i < x.n; ++i) {
             if (!x.mask[i]) continue;
             f.saved[static_cast<size_t>(i)] = 0;
@@ -413,19 +389,8 @@ void leave(Exec& x, uint32_t n, bool is_continue, FrameKind until) {
 }
 void k_breakv(Exec& x, const PInstr& in) { leave(x, in.raw[0], false, FrameKind::Loop); }
 void k_contv(Exec& x, const PInstr& in) { leave(x, in.raw[0], true, FrameKind::Loop); }
-void k_contpoint(Exec& x, const PInstr&) {
-    Frame* f = top(x, FrameKind::Loop);
-    if (!f) return;
-    for (int i = 0; i < x.n; ++i) {
-        x.mask[i] |= f->extra[static_cast<size_t>(i)];
-        f->extra[static_cast<size_t>(i)] = 0;
-    }
-    x.recount();
-}
-void k_endloopv(Exec& x, const PInstr&) { k_pop_restore(x, FrameKind::Loop); }
 void k_funcv(Exec& x, const PInstr&) { push_frame(x, FrameKind::Func); }
 void k_retv(Exec& x, const PInstr&) { leave(x, 1, false, FrameKind::Func); }
-void k_endfuncv(Exec& x, const PInstr&) { k_pop_restore(x, FrameKind::Func); }
 // illuminance: selects light `from` or the next one with running lanes in the cone; sets L and Cl
 // for it and narrows the mask. False when no light is left.
 bool select_light(Exec& x, const PInstr& in, Frame& f, int from) {
@@ -573,18 +538,18 @@ MORTAR_PREPARE(SELECT) {
 MORTAR_PREPARE(CALL) { (void)in; (void)k; return nullptr; }  // chosen by select_builtin
 MORTAR_PREPARE(JMP) { (void)in; (void)k; return &k_jmp; }
 MORTAR_PREPARE(BRF) { (void)in; (void)k; return &k_brf; }
-MORTAR_PREPARE(IFV) { (void)in; (void)k; return &k_ifv; }
-MORTAR_PREPARE(ELSEV) { (void)in; (void)k; return &k_elsev; }
-MORTAR_PREPARE(ENDIFV) { (void)in; (void)k; return &k_endifv; }
+MORTAR_PREPARE(IFV) { (void)in; (void)k; return MORTAR_MASK_KERNEL(k_ifv); }
+MORTAR_PREPARE(ELSEV) { (void)in; (void)k; return MORTAR_MASK_KERNEL(k_elsev); }
+MORTAR_PREPARE(ENDIFV) { (void)in; (void)k; return MORTAR_MASK_KERNEL(k_endifv); }
 MORTAR_PREPARE(LOOPV) { (void)in; (void)k; return &k_loopv; }
-MORTAR_PREPARE(LOOPTEST) { (void)in; (void)k; return &k_looptest; }
+MORTAR_PREPARE(LOOPTEST) { (void)in; (void)k; return MORTAR_MASK_KERNEL(k_looptest); }
 MORTAR_PREPARE(BREAKV) { (void)in; (void)k; return &k_breakv; }
 MORTAR_PREPARE(CONTV) { (void)in; (void)k; return &k_contv; }
-MORTAR_PREPARE(CONTPOINT) { (void)in; (void)k; return &k_contpoint; }
-MORTAR_PREPARE(ENDLOOPV) { (void)in; (void)k; return &k_endloopv; }
+MORTAR_PREPARE(CONTPOINT) { (void)in; (void)k; return MORTAR_MASK_KERNEL(k_contpoint); }
+MORTAR_PREPARE(ENDLOOPV) { (void)in; (void)k; return MORTAR_MASK_KERNEL(k_endloopv); }
 MORTAR_PREPARE(FUNCV) { (void)in; (void)k; return &k_funcv; }
 MORTAR_PREPARE(RETV) { (void)in; (void)k; return &k_retv; }
-MORTAR_PREPARE(ENDFUNCV) { (void)in; (void)k; return &k_endfuncv; }
+MORTAR_PREPARE(ENDFUNCV) { (void)in; (void)k; return MORTAR_MASK_KERNEL(k_endfuncv); }
 MORTAR_PREPARE(ILLUMV) { (void)in; (void)k; return &k_illumv; }
 MORTAR_PREPARE(ILLUMNEXT) { (void)in; (void)k; return &k_illumnext; }
 MORTAR_PREPARE(PARAMDEF) { (void)in; (void)k; return &k_paramdef; }
@@ -691,7 +656,108 @@ bool Vm::Impl::prepare(std::string& error) {
             return false;
         }
     }
+    find_overwritten_globals();
     return true;
+}
+
+// Which globals every path writes, over every running lane, before anything reads them: a forward
+// "must" analysis over the control flow, revisiting an instruction whenever what reaches it shrinks. The state
+// at an instruction is the set of globals already written and the depth of mask frames (a write
+// covers every running lane only at depth 0, outside every varying if, loop and inlined
+// function, where the mask is the run's own). What an instruction reads is its lower-case
+// operands, a partial write's destination (SETCOMP, MSETCOMP, ASET) and every argument of a CALL;
+// a CALL also reads the globals builtins take by name (u, v, du and dv for derivatives, L and Ps
+// for lighting), and only its result counts as written. A global read while not yet written on
+// some path, or missing at some END, is not overwritten. Anything the analysis does not expect
+// (frames that do not nest, a jump out of range) leaves every global not overwritten.
+void Vm::Impl::find_overwritten_globals() {
+    const size_t ng = prog.globals.size();
+    overwritten.assign(ng, false);
+    if (ng == 0 || ng > 64 || prog.code.empty()) return;
+    std::vector<int> global_of(prog.regs.size(), -1);
+    for (size_t g = 0; g < ng; ++g) global_of[prog.globals[g].reg] = static_cast<int>(g);
+    uint64_t implicit = 0;  // read by name inside builtins
+    for (size_t g = 0; g < ng; ++g) {
+        const std::string_view name = prog.str(prog.globals[g].name);
+        if (name == "u" || name == "v" || name == "du" || name == "dv" || name == "L" || name == "Ps") implicit |= uint64_t{1} << g;
+    }
+    const size_t n = prog.code.size();
+    struct State {
+        bool seen = false;
+        int depth = 0;
+        uint64_t written = 0;
+    };
+    std::vector<State> at(n);
+    std::vector<uint32_t> work{0};
+    at[0].seen = true;
+    uint64_t read_first = 0, at_end = ~uint64_t{0};
+    bool reached_end = false;
+    auto bit = [&](uint32_t r) { return r < global_of.size() && global_of[r] >= 0 ? uint64_t{1} << global_of[r] : 0; };
+    auto flow = [&](uint32_t to, int depth, uint64_t written) {
+        if (to >= n || depth < 0) return false;
+        State& s = at[to];
+        if (!s.seen) {
+            s = State{true, depth, written};
+        } else {
+            if (s.depth != depth) return false;
+            if ((s.written & written) == s.written) return true;
+            s.written &= written;
+        }
+        work.push_back(to);
+        return true;
+    };
+    while (!work.empty()) {
+        const uint32_t pc = work.back();
+        work.pop_back();
+        const bc::Instr& in = prog.code[pc];
+        const State s = at[pc];
+        uint64_t reads = 0, writes = 0;
+        if (in.op == Op::CALL) {
+            const ParsedSignature sig = parse_builtin_signature(kBuiltinRows[in.a]);
+            const uint32_t result = sig.ret.code != 'x' ? 1 : 0;
+            for (uint32_t j = 0; j < in.c; ++j) (j < result ? writes : reads) |= bit(prog.args[in.b + j]);
+            reads |= implicit;
+        } else {
+            const char* sig = bc::op_info(in.op).signature;
+            const uint32_t ops[4] = {in.a, in.b, in.c, in.d};
+            const bool partial = in.op == Op::SETCOMP || in.op == Op::MSETCOMP || in.op == Op::ASET;
+            for (int i = 0; sig[i] && i < 4; ++i) {
+                const char c = static_cast<char>(sig[i] | 0x20);
+                if (c == 'j' || c == 'i' || c == 'b' || c == 'l') continue;
+                const bool upper = sig[i] >= 'A' && sig[i] <= 'Z';
+                if (!upper || partial) reads |= bit(ops[i]);
+                if (upper && !partial) writes |= bit(ops[i]);
+            }
+            if (in.op == Op::MAKEM)
+                for (uint32_t j = 0; j < in.c; ++j) reads |= bit(prog.args[in.b + j]);
+        }
+        read_first |= reads & ~s.written;
+        const uint64_t written = s.written | (s.depth == 0 ? writes : 0);
+        bool ok = true;
+        switch (in.op) {
+        case Op::END:
+            reached_end = true;
+            at_end &= written;
+            break;
+        case Op::JMP: ok = flow(in.a, s.depth, written); break;
+        case Op::BRF:
+        case Op::PARAMDEF: ok = flow(pc + 1, s.depth, written) && flow(in.b, s.depth, written); break;
+        case Op::IFV: ok = flow(pc + 1, s.depth + 1, written) && flow(in.b, s.depth + 1, written); break;
+        case Op::ELSEV: ok = flow(pc + 1, s.depth, written) && flow(in.a, s.depth, written); break;
+        case Op::LOOPTEST: ok = flow(pc + 1, s.depth, written) && flow(in.b, s.depth, written); break;
+        case Op::ILLUMV: ok = flow(pc + 1, s.depth + 1, written) && flow(in.c, s.depth + 1, written); break;
+        case Op::ILLUMNEXT: ok = flow(pc + 1, s.depth, written) && flow(in.a, s.depth, written); break;
+        case Op::LOOPV:
+        case Op::FUNCV: ok = flow(pc + 1, s.depth + 1, written); break;
+        case Op::ENDIFV:
+        case Op::ENDLOOPV:
+        case Op::ENDFUNCV: ok = flow(pc + 1, s.depth - 1, written); break;
+        default: ok = flow(pc + 1, s.depth, written); break;
+        }
+        if (!ok) return;
+    }
+    if (!reached_end) return;
+    for (size_t g = 0; g < ng; ++g) overwritten[g] = ((at_end & ~read_first) >> g) & 1;
 }
 
 void Vm::Impl::reset_constants() {
@@ -717,6 +783,13 @@ const bc::Program& Vm::program() const { return m_impl->prog; }
 float* Vm::global(std::string_view name) {
     auto it = m_impl->globals.find(name);
     return it == m_impl->globals.end() ? nullptr : m_impl->reg(it->second);
+}
+
+bool Vm::global_overwritten(std::string_view name) const {
+    const bc::Program& prog = m_impl->prog;
+    for (size_t g = 0; g < prog.globals.size() && g < m_impl->overwritten.size(); ++g)
+        if (prog.str(prog.globals[g].name) == name) return m_impl->overwritten[g];
+    return false;
 }
 
 bool Vm::global_is_varying(std::string_view name) const {
@@ -1019,6 +1092,7 @@ bool Vm::run(int width, int height, std::string& error, const uint8_t* active, u
         x.count = x.n;
         x.full = true;
     }
+    if (x.n < N) std::memset(x.mask + x.n, 0, static_cast<size_t>(N - x.n));
     x.frames = std::move(vm.frame_store);
     x.frames.clear();
     const bool ok = profiling ? vm.run_loop<true>(x, error) : vm.run_loop<false>(x, error);

@@ -208,6 +208,10 @@ public:
     /// components floats.
     float* global(std::string_view name);
     bool global_is_varying(std::string_view name) const;
+    /// True when every path through the shader writes global `name` at every running lane before
+    /// anything reads it (worked out once, when the program is prepared): the value a host puts
+    /// there before a run is never seen, so the host need not fill it (`Ci = ...; Oi = 1;`).
+    bool global_overwritten(std::string_view name) const;
 
     /// Sets a parameter (its default code is then skipped). `values` holds components * length
     /// floats, once (uniform, or a varying parameter with the same value at every lane) or per

@@ -41,12 +41,19 @@ struct PInstr {
 enum class FrameKind : uint8_t { If, Loop, Func };
 
 struct Frame {
-    FrameKind kind;
+    // The lane arrays are not zeroed on construction: push_frame writes what each kind reads (an
+    // If frame's `extra` is written by IFV, and no If frame reads `broken`).
+    Frame() {}
+    FrameKind kind = FrameKind::If;
     std::array<uint8_t, N> saved;
     std::array<uint8_t, N> extra;   // If: the lanes that took the branch; Loop: lanes that continued
     std::array<uint8_t, N> broken;  // Loop: lanes that left with break (an illuminance loop restarts
                                     // from `saved` for each light, less these)
     int light = -1;                 // illuminance: the light being gathered
+    // The lanes on in `saved`, and for an If in `extra`, so that ELSEV and the pop need not count
+    // them again; `counted` is cleared when break, continue or return change the arrays.
+    int saved_count = 0, extra_count = 0;
+    bool counted = true;
 };
 
 /// Execution state of one run.
@@ -54,7 +61,7 @@ struct Exec {
     Vm::Impl* vm = nullptr;
     int n = 0;                 // lanes in this grid
     int width = 0, height = 0;
-    alignas(64) uint8_t mask[N] = {};
+    alignas(64) uint8_t mask[N];  // Vm::run sets all N (the lanes past n to 0)
     int count = 0;             // active lanes
     bool full = false;         // every lane of the grid is active
     uint32_t pc = 0;

@@ -8,6 +8,7 @@
 
 #include "compiler/frontend.h"
 #include "runtime/grid.h"
+#include "runtime/simd.h"
 
 using namespace mortar;
 
@@ -135,6 +136,100 @@ TEST(Vm, SameResultsAtGridWidthOneAndFullWidth) {
     };
     EXPECT_EQ(run(1), run(8));
     EXPECT_EQ(run(1), run(16));
+}
+
+TEST(Vm, VaryingControlFlowGivesTheReferenceLanesOnEveryTarget) {
+    // Nested varying if/else, a varying loop with break and continue, on every SIMD target (the
+    // mask kernels are built per target), in 4x4 tiles (some wholly inside the first branch, some
+    // wholly outside it: the all-on and all-off masks), whole 16x16 ones and ragged ones. The
+    // reference is the same logic in C++ on the runner's u and v.
+    const std::string body = R"(
+        float x = 0;
+        if (u < 0.3) x = 1;
+        else if (v < 0.5) { x = 2; if (u > 0.6) x = 20; else x = 21; }
+        else x = 3;
+        float i, acc = 0;
+        for (i = 0; i < 8; i += 1) { if (i > u * 8) break; if (mod(i, 2) == 1) continue; acc += i; }
+        Ci = color(x, acc, 0);)";
+    const bc::Program prog = compile(surface(body));
+    const int W = 37, H = 23;
+    const float su = 1.0f / static_cast<float>(W - 1), sv = 1.0f / static_cast<float>(H - 1);
+    std::vector<float> want;
+    for (int j = 0; j < H; ++j)
+        for (int i = 0; i < W; ++i) {
+            const float u = static_cast<float>(i) * su, v = static_cast<float>(j) * sv;
+            const float x = u < 0.3f ? 1.0f : v < 0.5f ? (u > 0.6f ? 20.0f : 21.0f) : 3.0f;
+            float acc = 0;
+            for (int k = 0; k < 8; ++k) {
+                if (static_cast<float>(k) > u * 8.0f) break;
+                if (k % 2 == 1) continue;
+                acc += static_cast<float>(k);
+            }
+            want.insert(want.end(), {x, acc, 0.0f});
+        }
+    for (const std::string& target : simd::available_targets()) {
+        std::string err;
+        ASSERT_TRUE(simd::use_target(target, err)) << err;
+        for (int tile : {4, 16}) {
+            GridOptions opt;
+            opt.width = W;
+            opt.height = H;
+            opt.tile_width = opt.tile_height = tile;
+            opt.capture = {"Ci"};
+            GridResult r;
+            ASSERT_TRUE(run_grid(prog, opt, r, err)) << err;
+            EXPECT_EQ(r.values[0].second, want) << target << ", tiles of " << tile;
+        }
+    }
+    std::string err;
+    ASSERT_TRUE(simd::use_target("best", err)) << err;
+}
+
+TEST(Vm, ItKnowsWhichGlobalsEveryPathWritesBeforeReadingThem) {
+    auto overwritten = [](const std::string& source, const char* name) {
+        std::string err;
+        auto vm = Vm::create(compile(source), err);
+        EXPECT_TRUE(vm) << err;
+        return vm && vm->global_overwritten(name);
+    };
+    const std::string flat = surface("Ci = color(u, v, 0.5); Oi = 1;");
+    EXPECT_TRUE(overwritten(flat, "Ci"));
+    EXPECT_TRUE(overwritten(flat, "Oi"));
+    EXPECT_FALSE(overwritten(flat, "u"));           // only read
+    EXPECT_FALSE(overwritten(surface("Ci = Ci + u;"), "Ci"));  // read first
+    EXPECT_FALSE(overwritten(surface("Oi = Ci; Ci = 1;"), "Ci"));
+    EXPECT_TRUE(overwritten(surface("Oi = Ci; Ci = 1;"), "Oi"));
+    // A varying if writes some lanes only; the others keep what the host put there.
+    EXPECT_FALSE(overwritten(surface("if (u > 0.5) Ci = 1;"), "Ci"));
+    // A uniform if: both branches write, or one path does not.
+    EXPECT_TRUE(overwritten("surface t(float k = 1) { if (k > 0) Ci = 1; else Ci = 2; Oi = Ci; }", "Ci"));
+    EXPECT_FALSE(overwritten("surface t(float k = 1) { if (k > 0) Ci = 1; Oi = 1; }", "Ci"));
+    EXPECT_TRUE(overwritten("surface t(float k = 1) { if (k > 0) Ci = 1; Oi = 1; }", "Oi"));
+    // A uniform loop may run no times.
+    EXPECT_FALSE(overwritten("surface t(float k = 3) { float i; for (i = 0; i < k; i += 1) Ci = i; }", "Ci"));
+    // The shipped brick writes Ci through a builtin's result (mix) after a varying if has ended.
+    const std::string brick = surface(R"(
+        float ss = u * 4;
+        if (mod(v * 4, 2) > 1) ss += 0.5;
+        Ci = mix(color(1, 0, 0), color(0, 0, 1), ss - floor(ss));
+        Oi = 1;)");
+    EXPECT_TRUE(overwritten(brick, "Ci"));
+    EXPECT_TRUE(overwritten(brick, "Oi"));
+}
+
+TEST(Vm, TheRunnerStillFillsWhatAShaderMayNotWrite) {
+    // Tiles of one point, u = 0, 0.5, 1: the first writes Ci = 1, the next two must see the
+    // runner's 0 rather than the first tile's 1; Oi, written everywhere, is 1 everywhere.
+    GridOptions opt;
+    opt.tile_width = opt.tile_height = 1;
+    opt.capture = {"Ci", "Oi"};
+    opt.width = 3;
+    bc::Program prog = compile(surface("if (u < 0.25) Ci = 1; Oi = 1;"));
+    GridResult r;
+    std::string err;
+    ASSERT_TRUE(run_grid(prog, opt, r, err)) << err;
+    EXPECT_EQ(r.values[0].second, (std::vector<float>{1, 1, 1, 0, 0, 0, 0, 0, 0}));
+    EXPECT_EQ(r.values[1].second, (std::vector<float>(9, 1.0f)));
 }
 
 TEST(Vm, RunawayShadersStopAtTheBudget) {
