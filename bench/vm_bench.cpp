@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -30,7 +31,7 @@ constexpr int kGrid = mortar::kGridSize;
 #define MORTAR_PER_TARGET_PREFIX eq
 #include "runtime/per_target.h"
 
-using Shader = void (*)(const float* u, const float* v, int n, float* ci);
+using Shader = void (*)(const float* u, const float* v, int n, float* ci, float* oi);
 struct Builds {
     Shader at[mortar::simd::kTargets];
 };
@@ -43,12 +44,15 @@ struct Builds {
 #endif
 
 // Runs `fn` over a side_u x side_v grid in 16x16 tiles with u and v as slrun's runner sets them;
-// `ci`, if given, receives Ci point-major.
-void run(Shader fn, int side_u, int side_v, std::vector<float>* ci, float& checksum) {
+// `ci` and `oi`, if given, receive Ci and Oi point-major. The work per tile is what the VM's
+// runner does that a shading system must: u and v built once into the arrays the shader reads,
+// Ci and Oi written where the caller reads them.
+void run(Shader fn, int side_u, int side_v, std::vector<float>* ci, std::vector<float>* oi, float& checksum) {
     const float su = side_u > 1 ? 1.0f / static_cast<float>(side_u - 1) : 0.0f;
     const float sv = side_v > 1 ? 1.0f / static_cast<float>(side_v - 1) : 0.0f;
-    alignas(64) float u[kGrid], v[kGrid], out[3 * kGrid];
+    alignas(64) float u[kGrid], v[kGrid], out[3 * kGrid], out_oi[3 * kGrid];
     if (ci) ci->assign(static_cast<size_t>(side_u * side_v * 3), 0.0f);
+    if (oi) oi->assign(static_cast<size_t>(side_u * side_v * 3), 0.0f);
     for (int ty = 0; ty < side_v; ty += 16)
         for (int tx = 0; tx < side_u; tx += 16) {
             const int w = std::min(16, side_u - tx), h = std::min(16, side_v - ty);
@@ -58,13 +62,14 @@ void run(Shader fn, int side_u, int side_v, std::vector<float>* ci, float& check
                 if (j > 0) std::copy_n(u, w, u + j * w);
                 std::fill_n(v + j * w, w, static_cast<float>(ty + j) * sv);
             }
-            fn(u, v, w * h, out);
-            checksum += out[0];
-            if (ci)
-                for (int j = 0; j < h; ++j)
-                    for (int i = 0; i < w; ++i)
-                        for (int c = 0; c < 3; ++c)
-                            (*ci)[static_cast<size_t>(((ty + j) * side_u + tx + i) * 3 + c)] = out[j * w + i + c * kGrid];
+            fn(u, v, w * h, out, out_oi);
+            checksum += out[0] + out_oi[0];
+            for (auto [to, from] : {std::pair{ci, out}, std::pair{oi, out_oi}})
+                if (to)
+                    for (int j = 0; j < h; ++j)
+                        for (int i = 0; i < w; ++i)
+                            for (int c = 0; c < 3; ++c)
+                                (*to)[static_cast<size_t>(((ty + j) * side_u + tx + i) * 3 + c)] = from[j * w + i + c * kGrid];
         }
 }
 
@@ -203,7 +208,7 @@ double native_ns_per_point(const native_eq::Builds& b, int reps) {
     float checksum = 0;
     auto seconds = [&](int side) {
         auto t0 = std::chrono::steady_clock::now();
-        native_eq::run(fn, side, side, nullptr, checksum);
+        native_eq::run(fn, side, side, nullptr, nullptr, checksum);
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     std::vector<double> small, large;
@@ -215,24 +220,24 @@ double native_ns_per_point(const native_eq::Builds& b, int reps) {
     return (median(large) - median(small)) / (3.0 * 1024 * 1024) * 1e9;
 }
 
-// Values where the VM's Ci and the native build's differ (bits), on a 70 x 45 grid (ragged tiles).
+// Values where the VM's Ci and Oi and the native build's differ (bits), on a 70 x 45 grid (ragged tiles).
 int native_mismatches(const mortar::bc::Program& prog, const native_eq::Builds& b) {
     mortar::GridOptions opt;
     opt.width = 70;
     opt.height = 45;
-    opt.capture = {"Ci"};
+    opt.capture = {"Ci", "Oi"};
     mortar::GridResult r;
     std::string error;
     if (!mortar::run_grid(prog, opt, r, error)) {
         std::fprintf(stderr, "%s\n", error.c_str());
         std::exit(1);
     }
-    std::vector<float> ci;
+    std::vector<float> ci, oi;
     float checksum = 0;
-    native_eq::run(b.at[mortar::simd::target_index()], opt.width, opt.height, &ci, checksum);
-    const std::vector<float>& vm = r.values[0].second;
+    native_eq::run(b.at[mortar::simd::target_index()], opt.width, opt.height, &ci, &oi, checksum);
     int wrong = 0;
-    for (size_t i = 0; i < ci.size(); ++i) wrong += std::memcmp(&ci[i], &vm[i], sizeof(float)) != 0;
+    for (const auto& [native, vm] : {std::pair{&ci, &r.values[0].second}, std::pair{&oi, &r.values[1].second}})
+        for (size_t i = 0; i < native->size(); ++i) wrong += std::memcmp(&(*native)[i], &(*vm)[i], sizeof(float)) != 0;
     return wrong;
 }
 
