@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <utility>
@@ -277,7 +278,33 @@ void equal_work_table() {
     }
 }
 
+// `bench_vm --native SHADER SIDE` runs the native build of one equal-work shader once over a
+// SIDE x SIDE grid at the current target and exits: for counting its instructions per grid under
+// callgrind, (Ir(128) - Ir(64)) / 48, beside `slrun --grid` for the VM.
+int run_native_once(const char* name, int side) {
+    static const native_eq::Builds flat = MORTAR_NATIVE_BUILDS(flat), brick = MORTAR_NATIVE_BUILDS(brick),
+                                   wood = MORTAR_NATIVE_BUILDS(wood), marble = MORTAR_NATIVE_BUILDS(marble);
+    const std::string n = name;
+    const native_eq::Builds* b = n == "flat" ? &flat : n == "brick" ? &brick : n == "wood" ? &wood : n == "marble" ? &marble : nullptr;
+    if (!b || side < 1 || side > 8192) {
+        std::fprintf(stderr, "bench_vm --native: expected flat, brick, wood or marble and a side of 1 to 8192, got '%s' %d\n", name, side);
+        return 2;
+    }
+    float checksum = 0;
+    native_eq::run(b->at[mortar::simd::target_index()], side, side, nullptr, nullptr, checksum);
+    benchmark::DoNotOptimize(checksum);
+    return 0;
+}
+
 int main(int argc, char** argv) {
+    if (argc >= 2 && std::string(argv[1]) == "--native") {
+        std::string error;
+        if (!mortar::simd::use_target_from_environment(error)) {
+            std::fprintf(stderr, "bench_vm: %s\n", error.c_str());
+            return 2;
+        }
+        return argc == 4 ? run_native_once(argv[2], std::atoi(argv[3])) : run_native_once("", 0);
+    }
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     double n = median(g_native), v = median(g_vm);
