@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
     std::vector<float> camera, look_at, background;
     bool progress = false;
     float fov = 30.0f;
-    bool stats = false, check_nan = false, profile = false, bandlimit = false, coverage = false;
+    bool stats = false, check_nan = false, profile = false, bandlimit = false, coverage = false,
+         point_outline = false;
     std::vector<float> crop;
     app.add_option("shader", shader, "the surface shader: a .sl or .slo file, or a shipped shader's name (default: brick)");
     app.add_option("-o,--output", output, "the image to write; the format follows the extension (default: NAME.png)");
@@ -131,9 +132,13 @@ int main(int argc, char** argv) {
     app.add_option("--filter", filter, "pixel reconstruction: box, or gaussian (radius 1.5 pixels)")
         ->check(CLI::IsMember({"box", "gaussian"}));
     app.add_flag("--bandlimit", bandlimit, "shade with the surface shader's smoothed version (slc --bandlimit): each "
-                                           "nonlinear operation averaged over the sample's footprint");
-    app.add_flag("--coverage", coverage, "weigh each sample by the part of its cell the object covers (shaded inside "
-                                         "it): outlines without stair steps, at 1 spp as at many");
+                                           "nonlinear operation averaged over the sample's footprint; turns on "
+                                           "--coverage too, since no shader can smooth the object's outline");
+    CLI::Option* coverage_flag =
+        app.add_flag("--coverage", coverage, "weigh each sample by the part of its cell the object covers (shaded inside "
+                                             "it): outlines without stair steps, at 1 spp as at many");
+    app.add_flag("--point-outline", point_outline, "with --bandlimit, leave the outline point-sampled (no --coverage)")
+        ->excludes(coverage_flag);
     app.add_option("--seed", seed, "seed of the jitter and of random()");
     app.add_option("--noise", noise_name, "the noise behind noise(), snoise() and pnoise(): gradient (the lecture's), "
                                           "value, improved (Perlin 2002) or simplex")
@@ -331,7 +336,7 @@ int main(int argc, char** argv) {
         opt.height = res[1];
         opt.spp = spp;
         opt.seed = seed;
-        opt.coverage = coverage;
+        opt.coverage = coverage || (bandlimit && !point_outline);
         opt.filter = filter == "gaussian" ? render::Filter::Gaussian : render::Filter::Box;
         opt.alpha = false;  // the files carry the colour only
         noise::variant_from_name(noise_name, opt.noise);

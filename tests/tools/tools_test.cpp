@@ -220,6 +220,29 @@ TEST(Slrender, StatsGiveTheStagesTimesInMicrosecondsAndTheSamplesShaded) {
     EXPECT_EQ(m[2], "2500") << out;
 }
 
+TEST(Slrender, BandlimitShadesTheOutlinesCellsByTheirCoverage) {
+    // The same square as above: its edges cross pixels 6 and 57 at 0.40 of their width, so with
+    // the coverage stage those cells are shaded too (52 x 52 samples), and point-sampled they
+    // are not (50 x 50). --bandlimit turns the stage on; --point-outline turns it off again.
+    TempDir dir;
+    std::string sl = dir.write("flat.sl", "surface flat() { Ci = color(u, v, 0.5); Oi = 1; }\n");
+    const auto shaded = [&](const std::string& flags) {
+        std::string out, err;
+        EXPECT_EQ(run(slrender(sl + " --object plane --res 64 64 --stats " + flags + " -o " + dir.file("f.png")), &out, &err), 0)
+            << err;
+        std::smatch m;
+        return std::regex_search(out, m, std::regex(R"((\d+) samples shaded)")) ? m[1].str() : out;
+    };
+    EXPECT_EQ(shaded("--bandlimit"), "2704");
+    EXPECT_EQ(shaded("--coverage"), "2704");
+    EXPECT_EQ(shaded("--bandlimit --point-outline"), "2500");
+    EXPECT_EQ(shaded(""), "2500");
+    std::string out, err;
+    EXPECT_EQ(run(slrender(sl + " --coverage --point-outline -o " + dir.file("g.png")), &out, &err), 2);
+    EXPECT_NE(err.find("--coverage excludes --point-outline"), std::string::npos) << err;
+    EXPECT_FALSE(std::filesystem::exists(dir.file("g.png")));
+}
+
 TEST(Slrender, BadInputGetsAMessageAndLeavesNoFile) {
     TempDir dir;
     std::string bad = dir.write("bad.sl", "surface bad() { Ci = nosuch; }\n");
