@@ -103,7 +103,7 @@ void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float
         const float rk = pole ? 1.0f : r;
         const float s = ys / rk, c = xs / rk;
         const bool round = shape[l] == 1;
-        sp[l] = round & !pole ? s : 0.0f;
+        sp[l] = (round & !pole) ? s : 0.0f;
         cp[l] = round ? (pole ? 1.0f : c) : 0.0f;
     }
 }
