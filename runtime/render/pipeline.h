@@ -61,8 +61,20 @@ void camera_rays(const RayFrame& f, int x0, int y0, int tw, int th, int sample, 
 /// doubt (the eye at or inside the sphere), so it only ever spares work whose result is a miss.
 bool block_misses_sphere(const RayFrame& f, const Vec3& eye, int x0, int y0, int tw, int th);
 
+/// The parts of a grid's hits beyond the mask and P, each worked out only when something reads it
+/// (a shader's global, a light's, the footprint): the flat shader that reads u and v alone costs
+/// the renderer no normals, tangents or footprints.
+enum HitPart : unsigned {
+    kPartUV = 1,         // u, v
+    kPartNormals = 2,    // N, Ng
+    kPartTangents = 4,   // dPdu, dPdv
+    kPartFootprint = 8,  // foot, du, dv (brings the normals and the tangents with it)
+    kPartsBeyondFootprint = kPartUV | kPartNormals | kPartTangents,
+    kAllParts = kPartsBeyondFootprint | kPartFootprint,
+};
+
 /// One grid's hits in camera space, component-major as the VM's registers hold them (component c
-/// of lane l at [c][l]). A lane that misses has mask 0 and zeros.
+/// of lane l at [c][l]). A lane that misses has mask 0 and zeros in every part the grid has.
 struct Hits {
     uint8_t mask[kLanes];
     bool any = false;
@@ -72,17 +84,28 @@ struct Hits {
     /// and cx, cy (the stratum's centre from the sample, in cells).
     float foot[6][kLanes];
     float du[kLanes], dv[kLanes];  // the lengths of (ux, uy) and (vx, vy)
+    /// The HitParts this grid has so far; complete() adds the others.
+    unsigned have = 0;
     /// Set by a grid that met nothing: mask, P, N, Ng, dPdu, dPdv, u, v are zero over the first
     /// zeroed_lanes lanes, so the next empty grid need not write them again.
     bool zeroed = false;
     int zeroed_lanes = 0;
+    /// What hit() leaves for complete(): the object, what each ray met (a shape code of hit.inc)
+    /// and where in object space, whether any lane is on the sphere, whether every lane met.
+    Object object = Object::Sphere;
+    bool round = false, all_met = false;
+    uint8_t shape[kLanes];
+    float po[3][kLanes];
 };
 
-/// hit: every ray against the object: the mask, P, N = Ng, u, v, dPdu and dPdv.
-void hit(const View& view, Object object, const Rays& rays, Hits& out);
-/// The footprints and du, dv of the hits, from the ray differentials (`cell_x` by `cell_y`
-/// image-plane units: the pixel divided among the strata; cell_y is negative, down the image).
-void footprint(const Rays& rays, float cell_x, float cell_y, Hits& hits);
+/// hit: every ray against the object: the mask and P, and the `parts` (HitParts but the
+/// footprint) of the globals.
+void hit(const View& view, Object object, const Rays& rays, Hits& out, unsigned parts = kPartsBeyondFootprint);
+/// The `parts` that the grid's hits (the last hit() on `rays`) do not have yet. The footprints and
+/// du, dv come from the ray differentials (`cell_x` by `cell_y` image-plane units: the pixel
+/// divided among the strata; cell_y is negative, down the image), with the normals and tangents
+/// they need.
+void complete(const View& view, const Rays& rays, float cell_x, float cell_y, unsigned parts, Hits& hits);
 
 /// One grid's samples as the film takes them: the surface's colour over what lies behind it, and
 /// the coverage (the mean of Oi, 0 on a miss).

@@ -172,7 +172,11 @@ public:
     const Vm* surface_shader() const override { return m_surface; }
     const Vm* displacement_shader() const override { return m_displacement; }
     const TextureSource* textures() const override { return m_textures; }
-    const Footprint* footprint() const override { return &m_footprint; }
+    // Worked out for the grid the first time a shader asks (stage::complete), unless the grid has it.
+    const Footprint* footprint() const override {
+        if (m_hits && !(m_hits->have & stage::kPartFootprint)) m_complete_footprint();
+        return &m_footprint;
+    }
 
     // option("Format") is the full frame's width, height and pixel aspect ratio (1);
     // attribute("identifier:name") names the object.
@@ -248,6 +252,8 @@ public:
     const CameraSpaces* m_spaces = nullptr;
     std::string m_pixel_filter;
     Footprint m_footprint;
+    const stage::Hits* m_hits = nullptr;       // the grid's hits, whose footprint m_footprint points at
+    std::function<void()> m_complete_footprint;  // adds it to them
 
 private:
     const View& m_view;
@@ -347,6 +353,16 @@ void bind_globals(const SurfaceSlots& g, const stage::Hits& h, int lanes) {
     if (g.ncomps) g.ncomps[0] = 3.0f;
 }
 
+// The parts of the hits (stage::HitPart) that a shader binding these slots reads.
+unsigned parts_read(const SurfaceSlots& g) {
+    unsigned parts = 0;
+    if (g.u || g.v || g.s || g.t) parts |= stage::kPartUV;
+    if (g.N || g.Ng) parts |= stage::kPartNormals;
+    if (g.dPdu || g.dPdv) parts |= stage::kPartTangents;
+    if (g.du || g.dv) parts |= stage::kPartFootprint;
+    return parts;
+}
+
 // What the renderer shares between its workers: the frame, the scene, and the results so far.
 struct Shared {
     const RenderOptions& o;
@@ -421,6 +437,9 @@ struct Worker {
 
     stage::Rays rays;
     stage::Hits hits;
+    // The parts of the hits every grid works out (the globals some shader binds); the footprint,
+    // when not among them, waits for a shader to ask for it (Services::footprint).
+    unsigned eager_parts = stage::kAllParts;
     stage::Samples samples;
     int background_lanes = 0;  // samples holds the background (alpha 0) over these lanes
     stage::Film film;
@@ -485,6 +504,8 @@ bool Worker::init() {
         s->m_pixel_filter = o.filter == Filter::Gaussian ? "gaussian" : "box";
         // Each lane's footprint, which the VMs read.
         s->m_footprint = Footprint{hits.foot[0], hits.foot[1], hits.foot[2], hits.foot[3], hits.foot[4], hits.foot[5]};
+        s->m_hits = &hits;
+        s->m_complete_footprint = [this] { stage::complete(sh.view, rays, sh.cell_x, sh.cell_y, stage::kPartFootprint, hits); };
     }
     const View& view = sh.view;
     if (sh.surface) {
@@ -533,6 +554,16 @@ bool Worker::init() {
         light_slots.push_back(LightSlots::find(*vm));
         lights.push_back(std::move(vm));
         light_L.emplace_back(3 * N, 0.0f);
+    }
+    // What the grids work out: the parts the shaders' globals read. A native surface reads them
+    // all; with a displacement, which moves P and N, the footprint is taken before it runs, as
+    // from the undisplaced surface.
+    if (sh.native || displacement) {
+        eager_parts = stage::kAllParts;
+    } else {
+        eager_parts = parts_read(surface_slots) | parts_read(atmosphere_slots);
+        for (const LightSlots& l : light_slots)
+            if (l.N || l.Ng) eager_parts |= stage::kPartNormals;
     }
     // Lights run for a grid only if the surface asks for light; their time is not the surface's.
     surface_services.m_light_runner = [this]() -> std::string {
@@ -725,10 +756,10 @@ bool Worker::run_tile(int job) {
         seed = static_cast<uint32_t>(tile * o.spp + sample);
         stage::camera_rays(sh.frame, x0, y0, tw, th, sample, rays);
         if (covering) stage::coverage(sh.outline, sh.frame, x0, y0, tw, sample, rays, cover);
-        stage::hit(sh.view, o.object, rays, hits);
+        stage::hit(sh.view, o.object, rays, hits, eager_parts & stage::kPartsBeyondFootprint);
         const bool any = hits.any;
         if (any) {
-            stage::footprint(rays, sh.cell_x, sh.cell_y, hits);
+            if (eager_parts & stage::kPartFootprint) stage::complete(sh.view, rays, sh.cell_x, sh.cell_y, eager_parts, hits);
             if (!shade(sample, x0, y0)) return false;
         }
         const float* ci = any ? surface_slots.Ci : nullptr;

@@ -421,7 +421,7 @@ TEST(PipelineStages, AtThePoleTheSphereTangentsStayFiniteAndTheClosedForm) {
         auto hits = std::make_unique<stage::Hits>();
         stage::camera_rays(frame, 8, 8, 16, 16, 0, *rays);
         stage::hit(view, Object::Sphere, *rays, *hits);
-        stage::footprint(*rays, 0.01f, -0.01f, *hits);
+        stage::complete(view, *rays, 0.01f, -0.01f, stage::kPartFootprint, *hits);
         const int pole = (16 - 8) * 16 + (16 - 8);
         ASSERT_TRUE(hits->mask[pole]);
         // World (x, y, z) from object (x, y, z) is (x, z, -y); camera space from world by the view.

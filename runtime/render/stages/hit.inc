@@ -64,11 +64,9 @@ void meet_sphere(const Vec3& o, const Rays& rays, uint8_t* shape, float (*po)[kL
 
 // The sphere's parametrisation at the object-space points of the lanes whose shape is the sphere
 // (1): u = phi / 2pi from the longitude phi in [0, 2pi), v = (theta + pi/2) / pi from the latitude
-// theta, and cos and sin of both; zeros on the other lanes. The angles are the library's asin and
-// atan (rsl_math.h, in double, which the lane loops vectorise); their sines and cosines, which only
-// dPdu and dPdv take, come from the point in float.
-void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float* u, float* v, float* ct, float* st, float* cp,
-                   float* sp) {
+// theta; zeros on the other lanes. The angles are the library's asin and atan (rsl_math.h, in
+// double, which the lane loops vectorise).
+void sphere_uv(int n, const uint8_t* shape, const float (*po)[kLanes], float* u, float* v) {
     // One function a loop, so that each vectorises.
     alignas(64) float theta[kLanes], phi[kLanes];
     for (int l = 0; l < n; ++l) theta[l] = rsl::asin(rsl::clamp(po[2][l], -1.0f, 1.0f));  // latitude, -pi/2 at v = 0
@@ -81,11 +79,15 @@ void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float
         u[l] = round ? phi[l] / (2 * kPi) : 0.0f;
         v[l] = round ? (theta[l] + kPi / 2) / kPi : 0.0f;
     }
-    // The angles' sines and cosines from the point itself, in float: sin(asin z) = z and
-    // cos(asin z) = sqrt((1 - z)(1 + z)) (1 - z is exact from 0.5 up, so no cancellation near
-    // the poles; within 1.5 ulp), and (cos phi, sin phi) = (x, y) / |(x, y)|, taken after
-    // dividing by the larger of |x| and |y| so that no square underflows near the pole (within
-    // 2.5 ulp); (1, 0) at the pole itself, where phi = atan(0, 0) = 0.
+}
+
+// The cosines and sines of the sphere's latitude and longitude (zeros off the sphere), which only
+// dPdu and dPdv take: from the point itself, in float: sin(asin z) = z and cos(asin z) =
+// sqrt((1 - z)(1 + z)) (1 - z is exact from 0.5 up, so no cancellation near the poles; within
+// 1.5 ulp), and (cos phi, sin phi) = (x, y) / |(x, y)|, taken after dividing by the larger of |x|
+// and |y| so that no square underflows near the pole (within 2.5 ulp); (1, 0) at the pole itself,
+// where phi = atan(0, 0) = 0.
+void sphere_trig(int n, const uint8_t* shape, const float (*po)[kLanes], float* ct, float* st, float* cp, float* sp) {
     for (int l = 0; l < n; ++l) {
         const float z = rsl::clamp(po[2][l], -1.0f, 1.0f);
         const bool round = shape[l] == 1;
@@ -108,33 +110,33 @@ void sphere_angles(int n, const uint8_t* shape, const float (*po)[kLanes], float
     }
 }
 
-// The hits' globals from where the rays met the shapes: on the square (kSquare) or on the sphere
-// and the ground. round_lanes: some lane is on the sphere; all_met: every lane met a shape.
-template <bool kSquareOnly>
-void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po)[kLanes], bool round_lanes, bool all_met,
-                 Hits& out) {
-    constexpr bool square = kSquareOnly;
-    // The sphere's parametrisation: u from the longitude, v from the latitude, and the sines and
-    // cosines of both that dPdu and dPdv need (zeros, as sphere_angles leaves off the sphere, when
-    // no lane is on it: a grid of the ground alone).
-    alignas(64) float su[kLanes], sv[kLanes], ct[kLanes], st[kLanes], cp[kLanes], sp[kLanes];
-    if constexpr (!square) {
-        if (round_lanes) {
-            sphere_angles(n, shape, po, su, sv, ct, st, cp, sp);
-        } else {
-            for (float* a : {su, sv, ct, st, cp, sp}) std::fill_n(a, n, 0.0f);
-        }
-    }
-    // What the flat shapes have the same over the grid: their tangents and normal, in camera space.
+// What the flat shapes (the square, or the ground beside the sphere) have the same over the grid:
+// their tangents and normal, in camera space.
+struct FlatFrame {
+    Vec3 dpdu, dpdv, n;
+};
+FlatFrame flat_frame(const View& view, bool square) {
     const float g = Scene::kGroundHalf;
     const Mat4& cfo = view.camera_from_object;
-    const Mat4& ofc = view.object_from_camera;
-    const Vec3 flat_dpdu = lane::transform_vector(cfo, square ? Vec3(2, 0, 0) : Vec3(2 * g, 0, 0));
-    const Vec3 flat_dpdv = lane::transform_vector(cfo, square ? Vec3(0, -2, 0) : Vec3(0, 2 * g, 0));
-    const Vec3 flat_n = lane::normalize(lane::transform_normal_by_inverse(ofc, square ? Vec3(0, 0, -1) : Vec3(0, 0, 1)));
-    // Small loops, each of which the compiler vectorises. P first, and u and v.
+    return {lane::transform_vector(cfo, square ? Vec3(2, 0, 0) : Vec3(2 * g, 0, 0)),
+            lane::transform_vector(cfo, square ? Vec3(0, -2, 0) : Vec3(0, 2 * g, 0)),
+            lane::normalize(lane::transform_normal_by_inverse(view.object_from_camera, square ? Vec3(0, 0, -1) : Vec3(0, 0, 1)))};
+}
+
+// Zeros on the lanes that met nothing, in c components of `a` (a grid where every lane met keeps it).
+void zero_misses(const Hits& h, int n, int comps, float (*a)[kLanes]) {
+    if (h.all_met) return;
+    for (int c = 0; c < comps; ++c)
+        for (int l = 0; l < n; ++l) a[c][l] = h.shape[l] != kMiss ? a[c][l] : 0.0f;
+}
+
+// The mask and P of a grid where some lane met a shape.
+void hit_points(const View& view, int n, Hits& out) {
+    const uint8_t* shape = out.shape;
+    const float (*po)[kLanes] = out.po;
     // With the last column (0, 0, 0, 1), the homogeneous w is 1 (or 0 from a NaN), and
     // transform_point's division leaves x, y and z as they are: the affine form is exact.
+    const Mat4& cfo = view.camera_from_object;
     const bool affine = cfo[0][3] == 0.0f && cfo[1][3] == 0.0f && cfo[2][3] == 0.0f && cfo[3][3] == 1.0f;
     if (affine) {
         for (int c = 0; c < 3; ++c) {
@@ -150,22 +152,58 @@ void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po
             out.P[2][l] = P.z;
         }
     }
+    zero_misses(out, n, 3, out.P);
+    out.zeroed = false;
+    if (out.all_met) {
+        // Every lane met the object: nothing to mask.
+        out.any = n > 0;
+        std::fill_n(out.mask, n, uint8_t{1});
+        return;
+    }
+    int hits = 0;
+    for (int l = 0; l < n; ++l) {
+        const bool in = shape[l] != kMiss;
+        hits += in ? 1 : 0;
+        out.mask[l] = in ? 1 : 0;
+    }
+    out.any = hits > 0;
+}
+
+// u and v: the square's and the ground's from the point, the sphere's from its angles.
+void hit_uv(int n, Hits& out) {
+    const bool square = out.object == Object::Plane;
+    const float g = Scene::kGroundHalf;
+    const float (*po)[kLanes] = out.po;
     for (int l = 0; l < n; ++l) {
         const float x = po[0][l], y = po[1][l];
         out.u[l] = square ? (x + 1) * 0.5f : (x + g) / (2 * g);
         out.v[l] = square ? (1 - y) * 0.5f : (y + g) / (2 * g);
     }
-    if constexpr (square) {
-        for (int c = 0; c < 3; ++c)
-            for (int l = 0; l < n; ++l) {
-                out.N[c][l] = flat_n[c];
-                out.dPdu[c][l] = flat_dpdu[c];
-                out.dPdv[c][l] = flat_dpdv[c];
-            }
+    if (!square && out.round) {
+        alignas(64) float su[kLanes], sv[kLanes];
+        sphere_uv(n, out.shape, po, su, sv);
+        for (int l = 0; l < n; ++l) {
+            const bool round = out.shape[l] == kSphere;
+            out.u[l] = round ? su[l] : out.u[l];
+            out.v[l] = round ? sv[l] : out.v[l];
+        }
+    }
+    zero_misses(out, n, 1, &out.u);
+    zero_misses(out, n, 1, &out.v);
+}
+
+// N and Ng: the flat shapes' normal, and the sphere's from its points. Both normalisations in
+// normalize's short form when every lane's length is ordinary (the same bits; checked per grid,
+// since a miss's point may be anything).
+void hit_normals(const View& view, int n, Hits& out) {
+    const bool square = out.object == Object::Plane;
+    const Vec3 flat_n = flat_frame(view, square).n;
+    const uint8_t* shape = out.shape;
+    const float (*po)[kLanes] = out.po;
+    if (square || !out.round) {
+        for (int c = 0; c < 3; ++c) std::fill_n(out.N[c], n, flat_n[c]);
     } else {
-        // The sphere's lanes: its normal, and dPdu and dPdv from the angles; the ground's are flat.
-        // Both normalisations in normalize's short form when every lane's length is ordinary
-        // (the same bits; checked per grid, since a miss's point may be anything).
+        const Mat4& ofc = view.object_from_camera;
         alignas(64) float nrm[3][kLanes];
         int odd = 0;
         for (int l = 0; l < n; ++l) odd |= lane::ordinary_length(Vec3(po[0][l], po[1][l], po[2][l])) ? 0 : 1;
@@ -198,62 +236,50 @@ void hit_globals(const View& view, int n, const uint8_t* shape, const float (*po
         };
         if (odd) unit_normals([](const Vec3& v) { return lane::normalize(v); });
         else unit_normals([](const Vec3& v) { return lane::normalize_ordinary(v); });
-        for (int l = 0; l < n; ++l) {
-            const bool round = shape[l] == kSphere;
-            out.u[l] = round ? su[l] : out.u[l];
-            out.v[l] = round ? sv[l] : out.v[l];
+    }
+    zero_misses(out, n, 3, out.N);
+    for (int c = 0; c < 3; ++c) std::copy_n(out.N[c], n, out.Ng[c]);
+}
+
+// dPdu and dPdv: the flat shapes' constant tangents, and the sphere's from its angles' sines and
+// cosines.
+void hit_tangents(const View& view, int n, Hits& out) {
+    const bool square = out.object == Object::Plane;
+    const FlatFrame flat = flat_frame(view, square);
+    if (square || !out.round) {
+        for (int c = 0; c < 3; ++c) {
+            std::fill_n(out.dPdu[c], n, flat.dpdu[c]);
+            std::fill_n(out.dPdv[c], n, flat.dpdv[c]);
         }
+    } else {
+        const Mat4& cfo = view.camera_from_object;
+        const uint8_t* shape = out.shape;
+        alignas(64) float ct[kLanes], st[kLanes], cp[kLanes], sp[kLanes];
+        sphere_trig(n, shape, out.po, ct, st, cp, sp);
         for (int l = 0; l < n; ++l) {
             const bool round = shape[l] == kSphere;
             const Vec3 dpdu = lane::transform_vector(cfo, Vec3(-ct[l] * sp[l], ct[l] * cp[l], 0.0f) * (2 * kPi));
-            out.dPdu[0][l] = round ? dpdu.x : flat_dpdu.x;
-            out.dPdu[1][l] = round ? dpdu.y : flat_dpdu.y;
-            out.dPdu[2][l] = round ? dpdu.z : flat_dpdu.z;
+            out.dPdu[0][l] = round ? dpdu.x : flat.dpdu.x;
+            out.dPdu[1][l] = round ? dpdu.y : flat.dpdu.y;
+            out.dPdu[2][l] = round ? dpdu.z : flat.dpdu.z;
         }
         for (int l = 0; l < n; ++l) {
             const bool round = shape[l] == kSphere;
             const Vec3 dpdv = lane::transform_vector(cfo, Vec3(-st[l] * cp[l], -st[l] * sp[l], ct[l]) * kPi);
-            out.dPdv[0][l] = round ? dpdv.x : flat_dpdv.x;
-            out.dPdv[1][l] = round ? dpdv.y : flat_dpdv.y;
-            out.dPdv[2][l] = round ? dpdv.z : flat_dpdv.z;
+            out.dPdv[0][l] = round ? dpdv.x : flat.dpdv.x;
+            out.dPdv[1][l] = round ? dpdv.y : flat.dpdv.y;
+            out.dPdv[2][l] = round ? dpdv.z : flat.dpdv.z;
         }
     }
-    out.zeroed = false;
-    if (all_met) {
-        // Every lane met the object: nothing to mask.
-        out.any = n > 0;
-        std::fill_n(out.mask, n, uint8_t{1});
-        for (int c = 0; c < 3; ++c) std::copy_n(out.N[c], n, out.Ng[c]);
-        return;
-    }
-    // The misses: mask 0 and zeros.
-    int hits = 0;
-    for (int l = 0; l < n; ++l) {
-        const bool in = shape[l] != kMiss;
-        hits += in ? 1 : 0;
-        out.mask[l] = in ? 1 : 0;
-    }
-    for (int c = 0; c < 3; ++c)
-        for (int l = 0; l < n; ++l) {
-            const bool in = shape[l] != kMiss;
-            out.P[c][l] = in ? out.P[c][l] : 0.0f;
-            out.N[c][l] = in ? out.N[c][l] : 0.0f;
-            out.Ng[c][l] = out.N[c][l];
-            out.dPdu[c][l] = in ? out.dPdu[c][l] : 0.0f;
-            out.dPdv[c][l] = in ? out.dPdv[c][l] : 0.0f;
-        }
-    for (int l = 0; l < n; ++l) {
-        const bool in = shape[l] != kMiss;
-        out.u[l] = in ? out.u[l] : 0.0f;
-        out.v[l] = in ? out.v[l] : 0.0f;
-    }
-    out.any = hits > 0;
+    zero_misses(out, n, 3, out.dPdu);
+    zero_misses(out, n, 3, out.dPdv);
 }
 
-// A grid that meets nothing: mask 0 and zeros, written only when the grid before left something
-// else (so a run of empty grids beside the object costs one clearing).
+// A grid that meets nothing: mask 0 and zeros in every part, written only when the grid before
+// left something else (so a run of empty grids beside the object costs one clearing).
 void clear_hits(int n, Hits& out) {
     out.any = false;
+    out.have = kAllParts;  // nothing shades it: its footprint is never read
     if (out.zeroed && out.zeroed_lanes >= n) return;
     std::fill_n(out.mask, n, uint8_t{0});
     for (float (*a)[kLanes] : {out.P, out.N, out.Ng, out.dPdu, out.dPdv})
@@ -275,23 +301,42 @@ void count_shapes(int n, const uint8_t* shape, int& met, int& round) {
     round = r;
 }
 
-void hit(const View& view, Object object, const Rays& rays, Hits& out) {
+void footprint(const Rays& rays, float cell_x, float cell_y, Hits& h);  // below
+
+// stage::complete (a name of its own: the stage's, found by argument-dependent lookup, would be
+// as near as this target's).
+void add_parts(const View& view, const Rays& rays, float cell_x, float cell_y, unsigned parts, Hits& out) {
+    unsigned want = parts & ~out.have;
+    if (want & kPartFootprint) want |= (kPartNormals | kPartTangents) & ~out.have;
+    if (want == 0) return;
+    const int n = rays.lanes;
+    if (want & kPartUV) hit_uv(n, out);
+    if (want & kPartNormals) hit_normals(view, n, out);
+    if (want & kPartTangents) hit_tangents(view, n, out);
+    if (want & kPartFootprint) footprint(rays, cell_x, cell_y, out);
+    out.have |= want;
+}
+
+void hit(const View& view, Object object, const Rays& rays, Hits& out, unsigned parts) {
+    const int n = rays.lanes;
+    out.object = object;
+    // Met into local arrays (which the vectoriser knows alias nothing, as the Hits' own might the
+    // rays for all it can tell), then kept in the hits for the parts worked out later.
     alignas(64) uint8_t shape[kLanes];
     alignas(64) float po[3][kLanes];
-    const int n = rays.lanes;
+    if (object == Object::Plane) meet_square(view.pos, rays, shape, po);
+    else if (object == Object::SpherePlane) meet_sphere<true>(view.pos, rays, shape, po);
+    else meet_sphere<false>(view.pos, rays, shape, po);
     int met = 0, round = 0;
-    if (object == Object::Plane) {
-        meet_square(view.pos, rays, shape, po);
-        count_shapes(n, shape, met, round);
-        if (met == 0) return clear_hits(n, out);
-        hit_globals<true>(view, n, shape, po, false, met == n, out);
-    } else {
-        if (object == Object::SpherePlane) meet_sphere<true>(view.pos, rays, shape, po);
-        else meet_sphere<false>(view.pos, rays, shape, po);
-        count_shapes(n, shape, met, round);
-        if (met == 0) return clear_hits(n, out);
-        hit_globals<false>(view, n, shape, po, round > 0, met == n, out);
-    }
+    count_shapes(n, shape, met, round);
+    if (met == 0) return clear_hits(n, out);
+    std::copy_n(shape, n, out.shape);
+    for (int c = 0; c < 3; ++c) std::copy_n(po[c], n, out.po[c]);
+    out.round = round > 0;
+    out.all_met = met == n;
+    out.have = 0;
+    hit_points(view, n, out);
+    add_parts(view, rays, 0.0f, 0.0f, parts & ~kPartFootprint, out);
 }
 
 // How u and v change across a sample's share of the image (its cell: `cell_x` by `cell_y`

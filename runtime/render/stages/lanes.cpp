@@ -26,9 +26,11 @@ namespace mortar::render::stage {
 void camera_rays(const RayFrame& f, int x0, int y0, int tw, int th, int sample, Rays& out) {
     MORTAR_STAGE(camera_rays, f, x0, y0, tw, th, sample, out)
 }
-void hit(const View& view, Object object, const Rays& rays, Hits& out) { MORTAR_STAGE(hit, view, object, rays, out) }
-void footprint(const Rays& rays, float cell_x, float cell_y, Hits& hits) {
-    MORTAR_STAGE(footprint, rays, cell_x, cell_y, hits)
+void hit(const View& view, Object object, const Rays& rays, Hits& out, unsigned parts) {
+    MORTAR_STAGE(hit, view, object, rays, out, parts)
+}
+void complete(const View& view, const Rays& rays, float cell_x, float cell_y, unsigned parts, Hits& hits) {
+    MORTAR_STAGE(add_parts, view, rays, cell_x, cell_y, parts, hits)
 }
 void composite(const uint8_t* mask, int lanes, const float* ci, const float* oi, const float (*behind)[kLanes],
                Samples& out, uint64_t& shaded, uint64_t& nonfinite) {
