@@ -75,6 +75,50 @@ TEST(Footprint, DuAndFilterwidthShrinkWithTheStrata) {
     }
 }
 
+TEST(Footprint, AShaderThatAsksForItWithoutDuOrDvGetsTheSameFootprint) {
+    // The renderer works the footprint out for a grid only when a shader asks for it (here through
+    // filterwidth and area, with neither du nor dv among its globals): on the facing plane it is
+    // the closed form above, and on the sphere (lit, so the lights run too) it has the bits of the
+    // footprint a shader binding du and dv gets, worked out before the shader runs.
+    const char* asks = "surface probe(output varying float fw = 0; output varying float fv = 0; output varying float a = 0;) {"
+                       " fw = filterwidth(s); fv = filterwidth(t); a = area(P); Ci = diffuse(normalize(N)); Oi = 1; }";
+    const char* binds = "surface probe(output varying float fw = 0; output varying float fv = 0; output varying float a = 0;) {"
+                        " fw = filterwidth(s); fv = filterwidth(t); a = area(P); Ci = diffuse(normalize(N)) + 0 * (du + dv); Oi = 1; }";
+    render::ShaderInstance lazy = compile_source(asks), eager = compile_source(binds);
+    render::ShaderInstance key = compile_file("distantlight");
+    key.params = {{"from", {-1, 1.5f, -2}}, {"to", {0, 0, 0}}};
+    const double ds = 4.7 * std::tan(15.0 * M_PI / 180.0) / kSize;
+    for (const render::Object object : {render::Object::Plane, render::Object::Sphere}) {
+        render::RenderOptions opt;
+        opt.width = opt.height = kSize;
+        opt.object = object;
+        opt.spp = 4;
+        opt.aovs = {"fw", "fv", "a"};
+        render::Image asked, bound;
+        render::RenderStats stats;
+        std::string err;
+        ASSERT_TRUE(render::render(lazy, {key}, opt, asked, stats, err)) << err;
+        ASSERT_TRUE(render::render(eager, {key}, opt, bound, stats, err)) << err;
+        ASSERT_EQ(asked.aov.size(), bound.aov.size());
+        size_t differ = 0, nonzero = 0;
+        for (size_t k = 0; k < asked.aov.size(); ++k) {
+            differ += asked.aov[k] != bound.aov[k] ? 1 : 0;
+            nonzero += asked.aov[k] != 0.0f ? 1 : 0;
+        }
+        EXPECT_EQ(differ, 0u);
+        EXPECT_GT(nonzero, asked.aov.size() / 4);
+        EXPECT_EQ(asked.rgb, bound.rgb);
+        if (object != render::Object::Plane) continue;
+        for (int y = 20; y < kSize - 20; y += 7)
+            for (int x = 20; x < kSize - 20; x += 5) {
+                const float* v = &asked.aov[(static_cast<size_t>(y) * kSize + static_cast<size_t>(x)) * 3];
+                EXPECT_NEAR(v[0], ds / 2, 1e-4 * ds) << x << "," << y;
+                EXPECT_NEAR(v[1], ds / 2, 1e-4 * ds) << x << "," << y;
+                EXPECT_NEAR(v[2], std::pow(ds, 2), 1e-3 * std::pow(ds, 2)) << x << "," << y;
+            }
+    }
+}
+
 TEST(Footprint, AntialiasedBrickOnTheFacingPlaneIsThePatternsExactPixelAverage) {
     // Under an ambient light of intensity 1 a pixel is Ct = mix(Cmortar, Cbrick, <w h>). Over a
     // pixel, s and t are linear, and a pixel never straddles a brick row's edge outside the

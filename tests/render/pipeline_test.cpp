@@ -215,6 +215,88 @@ TEST(PipelineStages, ReusedHitsGiveWhatAFreshGridGivesAfterEmptyFullAndPartialGr
     }
 }
 
+TEST(PipelineStages, PartsWorkedOutLaterHaveTheBitsOfPartsWorkedOutAtOnce) {
+    // The hit stage's parts (u and v, the normals, the tangents, the footprint) worked out in any
+    // order and any grouping, later than the hit, give the bits that all of them at once give,
+    // zeros at the misses included; a grid has exactly the parts asked of it (the footprint
+    // bringing the normals and tangents it reads), and an empty grid has them all (zeros).
+    test::TargetScope restore;
+    const unsigned orders[][4] = {{0, stage::kPartFootprint, stage::kPartUV, 0},
+                                  {stage::kPartTangents, stage::kPartUV, stage::kPartNormals, stage::kPartFootprint},
+                                  {stage::kPartUV, stage::kPartNormals | stage::kPartFootprint, 0, 0}};
+    for (const Object object : {Object::Plane, Object::Sphere, Object::SpherePlane}) {
+        RenderOptions o;
+        o.width = o.height = 64;
+        o.object = object;
+        o.camera.position[0] = 0.7f;  // off-axis, so that no part is the same at every lane
+        o.camera.position[1] = object == Object::SpherePlane ? 1.5f : 0.3f;
+        o.camera.fov = 70;  // wide, so that the frame's corners miss the plane and the sphere
+        const stage::View view = stage::make_view(o);
+        const stage::RayFrame frame(o, view);
+        for (const std::string& target : simd::available_targets()) {
+            std::string error;
+            ASSERT_TRUE(simd::use_target(target, error)) << error;
+            SCOPED_TRACE(target + " object " + std::to_string(static_cast<int>(object)));
+            auto rays = std::make_unique<stage::Rays>();
+            auto all = std::make_unique<stage::Hits>();
+            auto later = std::make_unique<stage::Hits>();
+            int partial = 0, empty = 0;
+            for (int y0 = 0; y0 < 64; y0 += 16)
+                for (int x0 = 0; x0 < 64; x0 += 16)
+                    for (const auto& order : orders) {
+                        stage::camera_rays(frame, x0, y0, 16, 16, 0, *rays);
+                        stage::hit(view, object, *rays, *all, stage::kPartsBeyondFootprint);
+                        stage::complete(view, *rays, 0.01f, -0.01f, stage::kPartFootprint, *all);
+                        stage::hit(view, object, *rays, *later, order[0]);
+                        if (!all->any) {
+                            ++empty;
+                            EXPECT_EQ(later->have, stage::kAllParts);
+                            EXPECT_FALSE(later->any);
+                            continue;
+                        }
+                        EXPECT_EQ(later->have, order[0]);
+                        unsigned want = order[0];
+                        for (int k = 1; k < 4; ++k) {
+                            stage::complete(view, *rays, 0.01f, -0.01f, order[k], *later);
+                            want |= order[k];
+                            if (want & stage::kPartFootprint) want |= stage::kPartNormals | stage::kPartTangents;
+                            EXPECT_EQ(later->have, want);
+                        }
+                        ASSERT_EQ(later->have, stage::kAllParts);
+                        int met = 0;
+                        for (int l = 0; l < 256; ++l) {
+                            ASSERT_EQ(later->mask[l], all->mask[l]) << "lane " << l;
+                            met += all->mask[l];
+                            // The globals are zeros at a miss; the footprint is whatever its formula makes of them.
+                            const auto same = [&](const float* got, const float* want_bits, const char* what, bool global = true) {
+                                ASSERT_EQ(std::bit_cast<uint32_t>(got[l]), std::bit_cast<uint32_t>(want_bits[l])) << what << ", lane " << l;
+                                if (global && !all->mask[l]) {
+                                    ASSERT_EQ(got[l], 0.0f) << what << ", a miss, lane " << l;
+                                }
+                            };
+                            for (int c = 0; c < 3; ++c) {
+                                same(later->P[c], all->P[c], "P");
+                                same(later->N[c], all->N[c], "N");
+                                same(later->Ng[c], all->Ng[c], "Ng");
+                                same(later->dPdu[c], all->dPdu[c], "dPdu");
+                                same(later->dPdv[c], all->dPdv[c], "dPdv");
+                            }
+                            same(later->u, all->u, "u");
+                            same(later->v, all->v, "v");
+                            for (int k = 0; k < 6; ++k) same(later->foot[k], all->foot[k], "foot", false);
+                            same(later->du, all->du, "du", false);
+                            same(later->dv, all->dv, "dv", false);
+                        }
+                        partial += met < 256 ? 1 : 0;
+                    }
+            EXPECT_GT(partial, 0) << "some grid met the object in part";
+            if (object != Object::SpherePlane) {
+                EXPECT_GT(empty, 0) << "some grid met nothing";
+            }
+        }
+    }
+}
+
 TEST(PipelineStages, SquareHitsAreTheClosedFormOnEveryTarget) {
     test::TargetScope restore;
     RenderOptions o;
