@@ -76,15 +76,20 @@ TEST(Footprint, DuAndFilterwidthShrinkWithTheStrata) {
 }
 
 TEST(Footprint, AShaderThatAsksForItWithoutDuOrDvGetsTheSameFootprint) {
-    // The renderer works the footprint out for a grid only when a shader asks for it (here through
-    // filterwidth and area, with neither du nor dv among its globals): on the facing plane it is
-    // the closed form above, and on the sphere (lit, so the lights run too) it has the bits of the
-    // footprint a shader binding du and dv gets, worked out before the shader runs.
-    const char* asks = "surface probe(output varying float fw = 0; output varying float fv = 0; output varying float a = 0;) {"
-                       " fw = filterwidth(s); fv = filterwidth(t); a = area(P); Ci = diffuse(normalize(N)); Oi = 1; }";
-    const char* binds = "surface probe(output varying float fw = 0; output varying float fv = 0; output varying float a = 0;) {"
-                        " fw = filterwidth(s); fv = filterwidth(t); a = area(P); Ci = diffuse(normalize(N)) + 0 * (du + dv); Oi = 1; }";
-    render::ShaderInstance lazy = compile_source(asks), eager = compile_source(binds);
+    // The renderer works the footprint out before the shader runs when it binds du or dv, and
+    // otherwise only when a kernel first asks for it. The compiler binds both wherever a
+    // derivative or a filter width is taken, so here they are taken out of a compiled program's
+    // globals (their registers stay, unbound): its filterwidth and area then reach the footprint
+    // through the services alone. On the facing plane that is the closed form above; on the lit
+    // sphere, the bits the program with du and dv bound gets.
+    render::ShaderInstance eager = compile_source(
+        "surface probe(output varying float fw = 0; output varying float fv = 0; output varying float a = 0;) {"
+        " fw = filterwidth(s); fv = filterwidth(t); a = area(P); Ci = diffuse(normalize(N)); Oi = 1; }");
+    render::ShaderInstance lazy = eager;
+    auto& globals = lazy.program.globals;
+    const auto unbound = [&](const bc::Global& g) { return lazy.program.str(g.name) == "du" || lazy.program.str(g.name) == "dv"; };
+    ASSERT_EQ(std::count_if(globals.begin(), globals.end(), unbound), 2);
+    globals.erase(std::remove_if(globals.begin(), globals.end(), unbound), globals.end());
     render::ShaderInstance key = compile_file("distantlight");
     key.params = {{"from", {-1, 1.5f, -2}}, {"to", {0, 0, 0}}};
     const double ds = 4.7 * std::tan(15.0 * M_PI / 180.0) / kSize;
