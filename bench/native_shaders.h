@@ -443,34 +443,47 @@ struct NativeOptions {
 };
 
 /// The native version of the shipped shader `name` (brick, brick_aa, wood, wood_trig, wood_z,
-/// wood_noise, fractalsum, marble) with its default parameters, or an empty function for any
-/// other name. The noise variant is the renderer's.
+/// wood_noise, fractalsum, marble) with its default parameters and the globals it reads (what the
+/// compiler binds for the shader: GridDerivatives' u, v, du and dv where it takes filter widths),
+/// or an empty one for any other name. The noise variant is the renderer's.
 inline render::NativeSurface surface_for(std::string_view name, const NativeOptions& o = {}) {
     using G = render::NativeGrid;
-    if (name == "brick") return [](G& g) { brick_surface(g); };
-    if (name == "brick_aa") return [](G& g) { brick_aa_surface(g); };
-    if (name == "wood") return [](G& g) { wood_surface<Wood::Plain>(g, WoodParams{}); };
-    if (name == "wood_trig") return [](G& g) { wood_surface<Wood::Trig>(g, WoodParams{}); };
-    if (name == "wood_z") return [](G& g) { wood_surface<Wood::Z>(g, WoodParams{}); };
+    const std::vector<std::string> lit = {"N", "I", "Ng"};  // faceforward's
+    const auto with = [&](std::vector<std::string> more) {
+        more.insert(more.end(), lit.begin(), lit.end());
+        return more;
+    };
+    if (name == "brick") return {[](G& g) { brick_surface(g); }, with({"s", "t"})};
+    if (name == "brick_aa") return {[](G& g) { brick_aa_surface(g); }, with({"s", "t", "u", "v", "du", "dv"})};
+    if (name == "wood") return {[](G& g) { wood_surface<Wood::Plain>(g, WoodParams{}); }, with({"P"})};
+    if (name == "wood_trig") return {[](G& g) { wood_surface<Wood::Trig>(g, WoodParams{}); }, with({"P"})};
+    if (name == "wood_z") return {[](G& g) { wood_surface<Wood::Z>(g, WoodParams{}); }, with({"P"})};
     if (name == "wood_noise") {
         WoodParams p = wood_noise_params();
         if (o.use_double)
-            return [p](G& g) { with_variant(variant_of(g), [&](auto v) { wood_surface<Wood::Noise, decltype(v)::value, double>(g, p); }); };
-        return [p](G& g) { with_variant(variant_of(g), [&](auto v) { wood_surface<Wood::Noise, decltype(v)::value, float>(g, p); }); };
+            return {[p](G& g) { with_variant(variant_of(g), [&](auto v) { wood_surface<Wood::Noise, decltype(v)::value, double>(g, p); }); },
+                    with({"P"})};
+        return {[p](G& g) { with_variant(variant_of(g), [&](auto v) { wood_surface<Wood::Noise, decltype(v)::value, float>(g, p); }); },
+                with({"P"})};
     }
+    const std::vector<std::string> filtered = with({"P", "u", "v", "du", "dv"});  // filterwidth(Pshad)
     if (name == "fractalsum") {
         FractalParams p;
         p.clampoctaves = o.clampoctaves;
         if (o.use_double)
-            return [p](G& g) { with_variant(variant_of(g), [&](auto v) { fractalsum_surface<decltype(v)::value, double>(g, p); }); };
-        return [p](G& g) { with_variant(variant_of(g), [&](auto v) { fractalsum_surface<decltype(v)::value, float>(g, p); }); };
+            return {[p](G& g) { with_variant(variant_of(g), [&](auto v) { fractalsum_surface<decltype(v)::value, double>(g, p); }); },
+                    filtered};
+        return {[p](G& g) { with_variant(variant_of(g), [&](auto v) { fractalsum_surface<decltype(v)::value, float>(g, p); }); },
+                filtered};
     }
     if (name == "marble") {
         MarbleParams p;
         p.clampoctaves = o.clampoctaves;
         if (o.use_double)
-            return [p](G& g) { with_variant(variant_of(g), [&](auto v) { marble_surface<decltype(v)::value, double>(g, p); }); };
-        return [p](G& g) { with_variant(variant_of(g), [&](auto v) { marble_surface<decltype(v)::value, float>(g, p); }); };
+            return {[p](G& g) { with_variant(variant_of(g), [&](auto v) { marble_surface<decltype(v)::value, double>(g, p); }); },
+                    filtered};
+        return {[p](G& g) { with_variant(variant_of(g), [&](auto v) { marble_surface<decltype(v)::value, float>(g, p); }); },
+                filtered};
     }
     return {};
 }

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     std::vector<render::ShaderInstance> lights{ambient, key};
     render::RenderOptions opt;
     opt.width = opt.height = 1024;
-    render::NativeSurface native = [](render::NativeGrid& g) { native::brick_surface(g); };
+    render::NativeSurface native = native::surface_for("brick");
 
     std::vector<double> vm1, vm2, nat1, nat2;
     render::Image img_vm, img_native;

@@ -517,15 +517,20 @@ bool Worker::init() {
         surface->set_profiling(o.profile);
         surface_slots = SurfaceSlots::find([&](const char* name) { return surface->global(name); });
     } else {
-        // A native surface reads its globals from these buffers instead of VM registers.
+        // A native surface reads its globals from these buffers instead of VM registers: those
+        // it names (all, if it names none), and Ci and Oi.
         native_globals.assign(24 * N, 0.0f);
+        const std::vector<std::string>& reads = sh.native->reads;
+        const auto bound = [&](std::string_view name) {
+            return reads.empty() || name == "Ci" || name == "Oi" || std::find(reads.begin(), reads.end(), name) != reads.end();
+        };
         surface_slots = SurfaceSlots::find([&](std::string_view name) -> float* {
             static constexpr std::string_view kTriples[] = {"P", "N", "Ng", "I", "Ci", "Oi"};
             for (size_t k = 0; k < 6; ++k)
-                if (name == kTriples[k]) return native_globals.data() + k * 3 * N;
+                if (name == kTriples[k]) return bound(name) ? native_globals.data() + k * 3 * N : nullptr;
             static constexpr std::string_view kFloats[] = {"s", "t", "u", "v", "du", "dv"};
             for (size_t k = 0; k < 6; ++k)
-                if (name == kFloats[k]) return native_globals.data() + (18 + k) * N;
+                if (name == kFloats[k]) return bound(name) ? native_globals.data() + (18 + k) * N : nullptr;
             return nullptr;
         });
     }
@@ -555,10 +560,10 @@ bool Worker::init() {
         lights.push_back(std::move(vm));
         light_L.emplace_back(3 * N, 0.0f);
     }
-    // What the grids work out: the parts the shaders' globals read. A native surface reads them
-    // all; with a displacement, which moves P and N, the footprint is taken before it runs, as
-    // from the undisplaced surface.
-    if (sh.native || displacement) {
+    // What the grids work out: the parts the shaders' globals read (a native surface's included).
+    // With a displacement, which moves P and N, the footprint is taken before it runs, as from
+    // the undisplaced surface.
+    if (displacement) {
         eager_parts = stage::kAllParts;
     } else {
         eager_parts = parts_read(surface_slots) | parts_read(atmosphere_slots);
@@ -688,7 +693,7 @@ bool Worker::shade(int sample, int x0, int y0) {
         g.du = s.du;
         g.dv = s.dv;
         g.services = &surface_services;
-        (*sh.native)(g);
+        sh.native->shade(g);
     }
     surface_wall += std::max(shader_clock() - surface_start - light_time - read_cost, std::chrono::nanoseconds{0});
     if (!surface_services.m_light_error.empty()) return sh.fail(surface_services.m_light_error);

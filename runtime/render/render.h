@@ -197,7 +197,15 @@ struct NativeGrid {
     const float *u = nullptr, *v = nullptr, *du = nullptr, *dv = nullptr;
     ShadingServices* services = nullptr;
 };
-using NativeSurface = std::function<void(NativeGrid&)>;
+/// A native C++ surface shader: its function over a grid, and the globals it reads, by their RSL
+/// names (of P, N, Ng, I, s, t, u, v, du and dv). The renderer binds those alone (the others are
+/// null in its NativeGrid; Ci and Oi are always there) and works out what they need, as it does
+/// for a VM's globals, so that the two do the same work around the shading. Empty: all of them.
+struct NativeSurface {
+    std::function<void(NativeGrid&)> shade;
+    std::vector<std::string> reads;
+    explicit operator bool() const noexcept { return static_cast<bool>(shade); }
+};
 
 /// Renders with a native surface shader instead of the VM, everything else the same: the
 /// benchmarks' yardstick.
