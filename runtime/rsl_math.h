@@ -410,50 +410,82 @@ inline float tan(float x) noexcept {
 }
 namespace detail {
 
-/// atan(t) for t in [0, 1] (NaN passes through), in double: t = c + d with c = k/4 the nearest
-/// quarter, then atan(t) = atan(c) + atan(u) with u = (t - c)/(1 + t*c), |u| <= 1/8, whose Taylor
-/// series through u^13 leaves a relative error below 2e-14. The five atan(k/4) are selected, not
-/// looked up, so the lane loops vectorise it without gathers.
-inline double atan_unit(double t) noexcept {
-    constexpr double kRound = 0x1.8p52;
-    const double k = (t * 4.0 + kRound) - kRound;  // round(4t), exact for t in [0, 1]
-    const double c = k * 0.25;
-    const double u = (t - c) / (1.0 + t * c);
-    const double z = u * u;
-    constexpr double c3 = -1.0 / 3, c5 = 1.0 / 5, c7 = -1.0 / 7, c9 = 1.0 / 9, c11 = -1.0 / 11, c13 = 1.0 / 13;
-    const double series = u + u * z * (c3 + z * (c5 + z * (c7 + z * (c9 + z * (c11 + z * c13)))));
-    double base = 0.0;
-    base = k > 0.5 ? 0.2449786631268641541720825 : base;  // atan(1/4)
-    base = k > 1.5 ? 0.4636476090008061162142562 : base;  // atan(1/2)
-    base = k > 2.5 ? 0.6435011087932843868028092 : base;  // atan(3/4)
-    base = k > 3.5 ? 0.7853981633974483096156608 : base;  // atan(1) = pi/4
-    return base + series;
+/// atan(num/den) split as atan(c) + atan(u), 0 <= num <= den, den > 0 and finite: c = k/4 is the
+/// quarter nearest num/den and u = (num - c den)/(den + c num) = (t - c)/(1 + tc) for t = num/den,
+/// so |u| <= 1/8, with one division and without t. k comes from exact comparisons of 8 num with den,
+/// 3 den, 5 den and 7 den, ties as round-half-even of 4t (t = 1/8 and 3/8 go to c = 0 and 1/2, 5/8
+/// and 7/8 to 1/2 and 1). When num and den are floats, c den, c num, the difference and the sum are
+/// exact in double (at most 30 significant bits between exponents no more than 3 apart, subnormal
+/// floats included, or c = 0), so u is the exact quotient rounded once. base is atan(c).
+struct AtanSplit {
+    double c, base, u;
+};
+inline AtanSplit atan_split(double num, double den) noexcept {
+    // The products are exact for a float den; for asin's double den, 3, 5 and 7 den may round, which
+    // moves k only where t is within 2^-52 of a tie, where either k leaves |u| <= 1/8 (1 + 2^-52).
+    const double n8 = num * 8.0;
+    const bool k1 = n8 > den, k2 = n8 >= den * 3.0, k3 = n8 > den * 5.0, k4 = n8 >= den * 7.0;
+    double c = 0.0, base = 0.0;
+    c = k1 ? 0.25 : c;
+    base = k1 ? 0.2449786631268641541720825 : base;  // atan(1/4)
+    c = k2 ? 0.50 : c;
+    base = k2 ? 0.4636476090008061162142562 : base;  // atan(1/2)
+    c = k3 ? 0.75 : c;
+    base = k3 ? 0.6435011087932843868028092 : base;  // atan(3/4)
+    c = k4 ? 1.00 : c;
+    base = k4 ? 0.7853981633974483096156608 : base;  // atan(1) = pi/4
+    return {c, base, (num - c * den) / (den + c * num)};
 }
 
-/// atan2(y, x) in double for arguments that are floats (so y/x neither overflows nor underflows):
-/// the smaller magnitude over the larger through atan_unit, then folded out by octant. Both
-/// infinite gives the diagonal; NaN gives NaN. The caller decides the two zeros.
-inline double atan2_of_floats(double y, double x) noexcept {
+/// atan(num/den) for 0 <= num <= den, den > 0 and finite (NaN passes through), in double: atan(c)
+/// plus the Taylor series of atan(u) through u^13, whose relative error for |u| <= 1/8 is below
+/// 2e-14. The five atan(k/4) are selected, not looked up, so the lane loops vectorise it without
+/// gathers.
+inline double atan_of_ratio(double num, double den) noexcept {
+    const AtanSplit s = atan_split(num, den);
+    const double u = s.u, z = u * u;
+    constexpr double c3 = -1.0 / 3, c5 = 1.0 / 5, c7 = -1.0 / 7, c9 = 1.0 / 9, c11 = -1.0 / 11, c13 = 1.0 / 13;
+    const double series = u + u * z * (c3 + z * (c5 + z * (c7 + z * (c9 + z * (c11 + z * c13)))));
+    return s.base + series;
+}
+
+/// atan2 folded out from the first octant's angle a = atan(min(|y|, |x|) / max(|y|, |x|)).
+inline double atan2_from_octant(double a, bool steep, double y, double x) noexcept {
     constexpr double kHalfPi = 1.570796326794896619231322, kPiD = 3.141592653589793238462643;
-    const double ay = std::fabs(y), ax = std::fabs(x);
-    const bool steep = ay > ax;
-    const double num = steep ? ax : ay, den = steep ? ay : ax;
-    const double t = ay == ax ? 1.0 : num / den;
-    const double a = atan_unit(t);
     const double octant = steep ? kHalfPi - a : a;
     const double half = x < 0.0 ? kPiD - octant : octant;
     return std::copysign(half, y);
 }
 
+/// atan2(y, x) in double for finite y and x, not both zero (asin's and acos's case, where one of
+/// them is the double cos(asin)): the smaller magnitude over the larger through atan_of_ratio, then
+/// folded out by octant.
+inline double atan2_of_finite(double y, double x) noexcept {
+    const double ay = std::fabs(y), ax = std::fabs(x);
+    const bool steep = ay > ax;
+    return atan2_from_octant(atan_of_ratio(steep ? ax : ay, steep ? ay : ax), steep, y, x);
+}
+
+/// atan2(y, x) in double for arguments that are floats (so every step of atan_split is exact): as
+/// atan2_of_finite, with the magnitudes held to DBL_MAX: a finite float over an infinite one gives
+/// c = 0 and u < 2^-895, which rounds to a zero float, and both infinite give c = 1 and u = 0 / Inf,
+/// the diagonal. NaN gives NaN; both zero give NaN too, which the callers replace.
+inline double atan2_of_floats(double y, double x) noexcept {
+    const double fy = std::fabs(y), fx = std::fabs(x);
+    const double ay = fy > DBL_MAX ? DBL_MAX : fy, ax = fx > DBL_MAX ? DBL_MAX : fx;  // NaN stays
+    const bool steep = ay > ax;
+    return atan2_from_octant(atan_of_ratio(steep ? ax : ay, steep ? ay : ax), steep, y, x);
+}
+
 }  // namespace detail
 
-/// Our own (detail::atan_unit in double, one rounding to float), so the lane loops vectorise it and
-/// every target gives the same bits. Rule: the argument is clamped to [-1, 1] first, so
+/// Our own (detail::atan_of_ratio in double, one rounding to float), so the lane loops vectorise it
+/// and every target gives the same bits. Rule: the argument is clamped to [-1, 1] first, so
 /// asin(1.0000001) == pi/2. asin(-0) == -0; NaN gives NaN.
 inline float asin(float x) noexcept {
     const double c = clamp(x, -1.0f, 1.0f);
     const double s = std::sqrt((1.0 - c) * (1.0 + c));  // cos(asin(c)), exact factors
-    const float r = static_cast<float>(detail::atan2_of_floats(c, s));
+    const float r = static_cast<float>(detail::atan2_of_finite(c, s));
     return x != x ? x : r;
 }
 /// Our own, as asin. Rule: the argument is clamped to [-1, 1] first, so acos(-1.0000001) == pi.
@@ -461,7 +493,7 @@ inline float asin(float x) noexcept {
 inline float acos(float x) noexcept {
     const double c = clamp(x, -1.0f, 1.0f);
     const double s = std::sqrt((1.0 - c) * (1.0 + c));
-    const float r = static_cast<float>(detail::atan2_of_floats(s, c));
+    const float r = static_cast<float>(detail::atan2_of_finite(s, c));
     return x != x ? x : r;
 }
 /// Arc tangent of y, in [-pi/2, pi/2]; our own, as asin. atan(-0) == -0, atan(+-Inf) == +-pi/2.

@@ -1274,4 +1274,101 @@ TEST(RslMath, SplinesStayFinite) {
     }
 }
 
+// detail::atan_split's claim (runtime/rsl_math.h): for floats 0 <= num <= den, c den, c num, their
+// difference and their sum are exact in double, so u is the exact (num - c den)/(den + c num)
+// rounded once; c is the quarter nearest num/den, ties as round-half-even of 4 num/den.
+
+// num = N 2^e with N a whole number below 2^24 (any float, subnormals included).
+struct FloatParts {
+    std::int64_t n;
+    int e;
+};
+FloatParts float_parts(float f) {
+    int e = 0;
+    const double m = std::frexp(static_cast<double>(f), &e);
+    return {static_cast<std::int64_t>(std::ldexp(m, 24)), e - 24};
+}
+
+// Whether q is the double nearest a / b (b > 0, whole numbers), ties to the even significand: in
+// whole numbers, |a - M 2^h b| against half the spacing at q = M 2^h, 2^52 <= M < 2^53.
+::testing::AssertionResult rounded_once(__int128 a, __int128 b, double q) {
+    if (q == 0.0) return a == 0 ? ::testing::AssertionSuccess() : ::testing::AssertionFailure() << "q is 0, a is not";
+    if ((a < 0) != (q < 0.0)) return ::testing::AssertionFailure() << "sign of " << q;
+    const __int128 abs_a = a < 0 ? -a : a;
+    int e = 0;
+    const double m = std::frexp(std::fabs(q), &e);
+    const __int128 big_m = static_cast<std::int64_t>(std::ldexp(m, 53));
+    const int shift = 2 - (e - 53);  // scales by 2^(2 - h), so the half spacing 2^(h-1) becomes 2
+    if (shift < 0 || shift > 100 || (abs_a >> (126 - shift)) != 0)
+        return ::testing::AssertionFailure() << "out of range: " << q;
+    const __int128 lhs = abs_a << shift, rhs = 4 * big_m * b;
+    const __int128 diff = lhs > rhs ? lhs - rhs : rhs - lhs;
+    const bool below = lhs < rhs, binade_bottom = big_m == (static_cast<__int128>(1) << 52);
+    const __int128 bound = (below && binade_bottom) ? b : 2 * b;  // the spacing halves below 2^52 M
+    if (diff < bound || (diff == bound && (big_m % 2 == 0)))
+        return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << fmt::format("{:a} is not the quotient rounded once", q);
+}
+
+::testing::AssertionResult split_is_exact(float num, float den) {
+    const rsl::detail::AtanSplit s = rsl::detail::atan_split(num, den);
+    const long double t_minus_c = static_cast<long double>(num) * 8 - static_cast<long double>(s.c) * 8 * den;
+    if (std::fabs(t_minus_c) > den)  // |t - c| <= 1/8, so c is a nearest quarter (exact in long double)
+        return ::testing::AssertionFailure() << fmt::format("c = {} is not a nearest quarter of {:a} / {:a}", s.c, num, den);
+    if (std::fabs(s.u) > 0.125) return ::testing::AssertionFailure() << fmt::format("|u| = {} > 1/8", s.u);
+    if (s.base != static_cast<double>(atanl(static_cast<long double>(s.c))))
+        return ::testing::AssertionFailure() << fmt::format("base {} is not atan({})", s.base, s.c);
+    const FloatParts n = float_parts(num), d = float_parts(den);
+    const int e = num == 0.0f ? d.e : std::min(n.e, d.e);
+    if (num != 0.0f && std::abs(n.e - d.e) > 40) {  // only c = 0 gets here: u is the IEEE quotient
+        if (s.c == 0.0 && s.u == static_cast<double>(num) / den) return ::testing::AssertionSuccess();
+        return ::testing::AssertionFailure() << fmt::format("{:a} / {:a} is not the quotient", num, den);
+    }
+    const __int128 nn = static_cast<__int128>(n.n) << (num == 0.0f ? 0 : n.e - e), dd = static_cast<__int128>(d.n) << (d.e - e);
+    const __int128 k = static_cast<__int128>(s.c * 4.0);
+    auto result = rounded_once(4 * nn - k * dd, 4 * dd + k * nn, s.u);  // (num - c den) / (den + c num), times 4
+    if (!result) return result << fmt::format(" for {:a} / {:a}", num, den);
+    return result;
+}
+
+
+TEST(RslMath, AtanSplitRoundsOnceOnHardCases) {
+    // The ties t = m/8 exactly, in every range of float (num = m f, den = 8 f), and their neighbours.
+    const float fs[] = {1.0f, 0x1.5p-3f, 0x1.fffffp0f, kDenormMin, 3 * kDenormMin, 0x1p-130f, FLT_MIN, 0x1p100f, 0x1.fffffp123f};
+    const double tie_c[] = {0.0, 0.5, 0.5, 1.0}, above_c[] = {0.25, 0.5, 0.75, 1.0}, below_c[] = {0.0, 0.25, 0.5, 0.75};
+    for (float f : fs)
+        for (int i = 0; i < 4; ++i) {
+            const float den = 8 * f, num = static_cast<float>(2 * i + 1) * f;
+            ASSERT_EQ(static_cast<double>(num) * 8, static_cast<double>(den) * (2 * i + 1)) << f;  // an exact tie
+            EXPECT_TRUE(split_is_exact(num, den));
+            EXPECT_EQ(rsl::detail::atan_split(num, den).c, tie_c[i]) << num << " / " << den;
+            const float up = std::nextafter(num, INFINITY), down = std::nextafter(num, 0.0f);
+            EXPECT_TRUE(split_is_exact(up, den));
+            EXPECT_TRUE(split_is_exact(down, den));
+            EXPECT_EQ(rsl::detail::atan_split(up, den).c, above_c[i]) << up << " / " << den;
+            EXPECT_EQ(rsl::detail::atan_split(down, den).c, below_c[i]) << down << " / " << den;
+        }
+    // Full significands, subnormal against normal, the top of the range, equal, zero.
+    const std::pair<float, float> cases[] = {
+        {0x1.fffffep-1f, 0x1.000002p0f}, {0x1.555556p-2f, 0x1.fffffep0f}, {0x1.fffffep126f, FLT_MAX},
+        {0.6f * FLT_MAX, FLT_MAX}, {0.37f * FLT_MAX, FLT_MAX}, {0x1.7ffffcp-127f, 1.5f * FLT_MIN},
+        {0x1.fffffcp-127f, 0x1.000002p-126f}, {5 * kDenormMin, 7 * kDenormMin}, {kDenormMin, 2 * kDenormMin},
+        {kDenormMin, FLT_MAX}, {0.0f, 1.0f}, {0.0f, kDenormMin}, {FLT_MAX, FLT_MAX}, {kDenormMin, kDenormMin},
+        {0x1.3p-140f, 0x1.fffffep-127f}, {0x1.ffffffp-3f, 1.0f}};
+    for (const auto& [num, den] : cases) EXPECT_TRUE(split_is_exact(num, den));
+    // Random pairs: den over every binade, num = den times a uniform ratio (so every quarter), and
+    // num next to den's five boundaries m/8.
+    Random rng(23);
+    int checked = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const float den = std::ldexp(1.0f + rng.unit(), static_cast<int>(rng.index(276)) - 149);  // 2^-149 .. 2^127
+        if (!(den > 0.0f) || !std::isfinite(den)) continue;
+        const float r = (i % 2 == 0) ? rng.unit() : static_cast<float>(2 * rng.index(4) + 1) / 8 + (rng.unit() - 0.5f) * 0x1p-20f;
+        const float num = std::min(den * r, den);
+        ASSERT_TRUE(split_is_exact(num, den)) << i;
+        ++checked;
+    }
+    EXPECT_GT(checked, 190000);
+}
+
 }  // namespace
