@@ -74,7 +74,8 @@ enum HitPart : unsigned {
 };
 
 /// One grid's hits in camera space, component-major as the VM's registers hold them (component c
-/// of lane l at [c][l]). A lane that misses has mask 0 and zeros in every part the grid has.
+/// of lane l at [c][l]). A lane that misses has mask 0 and zeros in every global the grid has
+/// (and the footprint the formula makes of them).
 struct Hits {
     uint8_t mask[kLanes];
     bool any = false;

@@ -219,7 +219,8 @@ TEST(PipelineStages, PartsWorkedOutLaterHaveTheBitsOfPartsWorkedOutAtOnce) {
     // The hit stage's parts (u and v, the normals, the tangents, the footprint) worked out in any
     // order and any grouping, later than the hit, give the bits that all of them at once give,
     // zeros at the misses included; a grid has exactly the parts asked of it (the footprint
-    // bringing the normals and tangents it reads), and an empty grid has them all (zeros).
+    // bringing the normals and tangents it reads), and an empty grid has every global (zeros)
+    // and, asked for it, the footprint of those zeros.
     test::TargetScope restore;
     const unsigned orders[][4] = {{0, stage::kPartFootprint, stage::kPartUV, 0},
                                   {stage::kPartTangents, stage::kPartUV, stage::kPartNormals, stage::kPartFootprint},
@@ -248,14 +249,13 @@ TEST(PipelineStages, PartsWorkedOutLaterHaveTheBitsOfPartsWorkedOutAtOnce) {
                         stage::hit(view, object, *rays, *all, stage::kPartsBeyondFootprint);
                         stage::complete(view, *rays, 0.01f, -0.01f, stage::kPartFootprint, *all);
                         stage::hit(view, object, *rays, *later, order[0]);
+                        const unsigned first = all->any ? order[0] : stage::kPartsBeyondFootprint;
                         if (!all->any) {
                             ++empty;
-                            EXPECT_EQ(later->have, stage::kAllParts);
                             EXPECT_FALSE(later->any);
-                            continue;
                         }
-                        EXPECT_EQ(later->have, order[0]);
-                        unsigned want = order[0];
+                        EXPECT_EQ(later->have, first);
+                        unsigned want = first;
                         for (int k = 1; k < 4; ++k) {
                             stage::complete(view, *rays, 0.01f, -0.01f, order[k], *later);
                             want |= order[k];
@@ -287,7 +287,7 @@ TEST(PipelineStages, PartsWorkedOutLaterHaveTheBitsOfPartsWorkedOutAtOnce) {
                             same(later->du, all->du, "du", false);
                             same(later->dv, all->dv, "dv", false);
                         }
-                        partial += met < 256 ? 1 : 0;
+                        partial += met > 0 && met < 256 ? 1 : 0;
                     }
             EXPECT_GT(partial, 0) << "some grid met the object in part";
             if (object != Object::SpherePlane) {

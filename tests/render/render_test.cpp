@@ -99,6 +99,40 @@ TEST(Render, TheSphereIsLitOnTheLightsSideOnly) {
     EXPECT_FLOAT_EQ(at(0, 0)[2], opt.background[2]);
 }
 
+TEST(Render, ALightThatReadsNGetsTheNormalsTheSurfaceDoesNotBind) {
+    // The grids work out the normals only where some shader binds N or Ng. Here the surface does
+    // not (it gathers Cl at P alone), and the light's colour is the N it is handed: so Ci is the
+    // sphere's normal in camera space, which for the default camera (axes the world's) is the
+    // world's unit hit point, worked out here by the same ray cast as above.
+    render::ShaderInstance gather =
+        compile_text("gather.sl", "surface gather() { color c = 0; illuminance(P) { c += Cl; } Ci = c; Oi = 1; }");
+    for (const auto& g : gather.program.globals) {
+        ASSERT_NE(gather.program.str(g.name), "N");
+        ASSERT_NE(gather.program.str(g.name), "Ng");
+    }
+    render::ShaderInstance normals = compile_text(
+        "normals.sl", "light normals() { illuminate(point \"camera\" (0, 0, 0)) { Cl = color(xcomp(N), ycomp(N), zcomp(N)); } }");
+    render::RenderOptions opt;
+    opt.width = opt.height = 64;
+    render::Image img;
+    render::RenderStats stats;
+    std::string err;
+    ASSERT_TRUE(render::render(gather, {normals}, opt, img, stats, err)) << err;
+    int checked = 0;
+    for (int y = 4; y < 64; y += 9)
+        for (int x = 3; x < 64; x += 7) {
+            const rsl::Vec3 d = ray(x, y, opt.width, opt.height);
+            const rsl::Vec3 o(0, 0, -4.7f);
+            const float b = rsl::dot(o, d), c = rsl::dot(o, o) - 1;
+            if (b * b - c < 0.05f) continue;  // a miss, or too near the outline
+            const rsl::Vec3 n = o + d * (-b - std::sqrt(b * b - c));
+            const float* got = &img.rgb[static_cast<size_t>((y * opt.width + x) * 3)];
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[k], n[k], 1e-4f) << x << "," << y << " component " << k;
+            ++checked;
+        }
+    EXPECT_GT(checked, 30);
+}
+
 TEST(Render, TheImageIsTheSameForAnyThreadCount) {
     render::ShaderInstance plastic = compile_file(kShaders + "plastic.sl");
     std::vector<render::ShaderInstance> lights{light("ambientlight", {{"intensity", {0.2f}}}),

@@ -275,11 +275,12 @@ void hit_tangents(const View& view, int n, Hits& out) {
     zero_misses(out, n, 3, out.dPdv);
 }
 
-// A grid that meets nothing: mask 0 and zeros in every part, written only when the grid before
-// left something else (so a run of empty grids beside the object costs one clearing).
+// A grid that meets nothing: mask 0 and zeros in every global, written only when the grid before
+// left something else (so a run of empty grids beside the object costs one clearing). Nothing
+// shades it; its footprint, if ever asked for, comes from those zeros as a miss's does.
 void clear_hits(int n, Hits& out) {
     out.any = false;
-    out.have = kAllParts;  // nothing shades it: its footprint is never read
+    out.have = kPartsBeyondFootprint;
     if (out.zeroed && out.zeroed_lanes >= n) return;
     std::fill_n(out.mask, n, uint8_t{0});
     for (float (*a)[kLanes] : {out.P, out.N, out.Ng, out.dPdu, out.dPdv})
