@@ -63,19 +63,26 @@ double box_average(const std::function<double(double)>& f, double m, double w, i
     return sum / steps;
 }
 
+// `shader` rendered at 1 spp on the facing plane, kSize square, with no lights (the shaders here
+// set Ci themselves).
+render::Image plane_image(const render::ShaderInstance& shader) {
+    render::RenderOptions opt;
+    opt.width = opt.height = kSize;
+    opt.object = render::Object::Plane;
+    render::Image img;
+    render::RenderStats stats;
+    std::string err;
+    EXPECT_TRUE(render::render(shader, {}, opt, img, stats, err)) << err;
+    img.rgb.resize(static_cast<size_t>(kSize) * kSize * 3, 0.0f);  // a failed render reads as black, not out of range
+    return img;
+}
+
 // Renders `shader` at 1 spp on the facing plane (no lights: the shaders set Ci themselves) and
 // checks each pixel in the middle of the plane, whose centre has s = s_at((x + 0.5) / kSize),
 // against expected(s).
 void expect_pixels(const render::ShaderInstance& shader, const std::function<double(double)>& expected, double tolerance,
                    const std::string& what) {
-    render::RenderOptions opt;
-    opt.width = opt.height = kSize;
-    opt.object = render::Object::Plane;
-    opt.spp = 1;
-    render::Image img;
-    render::RenderStats stats;
-    std::string err;
-    ASSERT_TRUE(render::render(shader, {}, opt, img, stats, err)) << err;
+    const render::Image img = plane_image(shader);
     double worst = 0;
     int checked = 0;
     for (int y = 20; y < kSize - 20; y += 9)
@@ -99,13 +106,7 @@ TEST(Bandlimit, TheSmoothedStepOfARampIsTheGaussianCdf) {
     expect_pixels(shader, [](double s) { return Phi((s - 0.5) / kSigma); }, 2e-5, "step");
     // Unsmoothed, the same pixels are 0 or 1 (the test above can fail).
     render::ShaderInstance plain = compile_source("surface probe() { Ci = step(0.5, s); Oi = 1; }", false);
-    render::RenderOptions opt;
-    opt.width = opt.height = kSize;
-    opt.object = render::Object::Plane;
-    render::Image img;
-    render::RenderStats stats;
-    std::string err;
-    ASSERT_TRUE(render::render(plain, {}, opt, img, stats, err)) << err;
+    const render::Image img = plane_image(plain);
     for (int y = 20; y < kSize - 20; y += 9)
         for (int x = 16; x < kSize - 16; ++x) {
             const float v = img.rgb[(static_cast<size_t>(y) * kSize + static_cast<size_t>(x)) * 3];
@@ -212,13 +213,7 @@ TEST(Bandlimit, AShiftInABlendedIfKeepsTheFootprintOfWhatItShifts) {
         "surface probe() {{ float x = s * 20; if (mod(t, 1) > {:.9g}) x += 0.5; float k = floor(x); x -= k; Ci = step(0.3, x); Oi = 1; }}",
         edge_t);
     render::ShaderInstance shader = compile_source(source, true);
-    render::RenderOptions opt;
-    opt.width = opt.height = kSize;
-    opt.object = render::Object::Plane;
-    render::Image img;
-    render::RenderStats stats;
-    std::string err;
-    ASSERT_TRUE(render::render(shader, {}, opt, img, stats, err)) << err;
+    const render::Image img = plane_image(shader);
     auto train = [](double x) { return x - std::floor(x) >= 0.3 ? 1.0 : 0.0; };
     for (int y = 58; y <= 70; ++y) {
         if (y == 64) continue;

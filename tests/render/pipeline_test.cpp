@@ -76,14 +76,10 @@ void expect_near3(const float (*got)[kGridSize], int l, D3 want, double tol, con
 }  // namespace
 
 TEST(PipelineStages, CameraRaysAreTheClosedFormOnEveryTarget) {
-    test::TargetScope restore;
     RenderOptions o;
     o.width = 64;
     o.height = 48;
-    for (const std::string& target : simd::available_targets()) {
-        std::string error;
-        ASSERT_TRUE(simd::use_target(target, error)) << error;
-        SCOPED_TRACE(target);
+    test::on_every_target([&] {
         const HandCamera cam(o);
         Grid g(o, 16, 32, 16, 16);
         ASSERT_EQ(g.rays->lanes, 256);
@@ -93,18 +89,14 @@ TEST(PipelineStages, CameraRaysAreTheClosedFormOnEveryTarget) {
             EXPECT_FLOAT_EQ(g.rays->film_y[l], fy);
             expect_near3(g.rays->d, l, cam.ray(fx, fy), 1e-6, "direction");
         }
-    }
+    });
 }
 
 TEST(PipelineStages, SphereHitsAreTheClosedFormOnEveryTarget) {
-    test::TargetScope restore;
     RenderOptions o;
     o.width = o.height = 32;
     o.object = Object::Sphere;
-    for (const std::string& target : simd::available_targets()) {
-        std::string error;
-        ASSERT_TRUE(simd::use_target(target, error)) << error;
-        SCOPED_TRACE(target);
+    test::on_every_target([&] {
         const HandCamera cam(o);
         Grid g(o, 8, 8, 16, 16);  // the middle of the frame: the sphere covers it
         int checked = 0;
@@ -133,7 +125,7 @@ TEST(PipelineStages, SphereHitsAreTheClosedFormOnEveryTarget) {
             ++checked;
         }
         EXPECT_GT(checked, 150);
-    }
+    });
 }
 
 TEST(PipelineStages, ReusedHitsGiveWhatAFreshGridGivesAfterEmptyFullAndPartialGrids) {
@@ -141,7 +133,6 @@ TEST(PipelineStages, ReusedHitsGiveWhatAFreshGridGivesAfterEmptyFullAndPartialGr
     // skips the masking on a grid whose every lane hits: one Hits reused through grids that
     // miss, hit everywhere, hit in part, and miss again (a smaller grid, then a larger one) must
     // hold what a fresh Hits holds after each, bit for bit, with every miss zero.
-    test::TargetScope restore;
     RenderOptions o;
     o.width = o.height = 128;
     o.object = Object::Sphere;
@@ -180,10 +171,7 @@ TEST(PipelineStages, ReusedHitsGiveWhatAFreshGridGivesAfterEmptyFullAndPartialGr
     }
     const stage::View view = stage::make_view(o);
     const stage::RayFrame frame(o, view);
-    for (const std::string& target : simd::available_targets()) {
-        std::string error;
-        ASSERT_TRUE(simd::use_target(target, error)) << error;
-        SCOPED_TRACE(target);
+    test::on_every_target([&] {
         auto reused = std::make_unique<stage::Hits>();
         auto rays = std::make_unique<stage::Rays>();
         for (const Window& w : windows) {
@@ -212,7 +200,7 @@ TEST(PipelineStages, ReusedHitsGiveWhatAFreshGridGivesAfterEmptyFullAndPartialGr
                 }
             }
         }
-    }
+    });
 }
 
 TEST(PipelineStages, PartsWorkedOutLaterHaveTheBitsOfPartsWorkedOutAtOnce) {
@@ -221,7 +209,6 @@ TEST(PipelineStages, PartsWorkedOutLaterHaveTheBitsOfPartsWorkedOutAtOnce) {
     // zeros at the misses included; a grid has exactly the parts asked of it (the footprint
     // bringing the normals and tangents it reads), and an empty grid has every global (zeros)
     // and, asked for it, the footprint of those zeros.
-    test::TargetScope restore;
     const unsigned orders[][4] = {{0, stage::kPartFootprint, stage::kPartUV, 0},
                                   {stage::kPartTangents, stage::kPartUV, stage::kPartNormals, stage::kPartFootprint},
                                   {stage::kPartUV, stage::kPartNormals | stage::kPartFootprint, 0, 0}};
@@ -234,10 +221,8 @@ TEST(PipelineStages, PartsWorkedOutLaterHaveTheBitsOfPartsWorkedOutAtOnce) {
         o.camera.fov = 70;  // wide, so that the frame's corners miss the plane and the sphere
         const stage::View view = stage::make_view(o);
         const stage::RayFrame frame(o, view);
-        for (const std::string& target : simd::available_targets()) {
-            std::string error;
-            ASSERT_TRUE(simd::use_target(target, error)) << error;
-            SCOPED_TRACE(target + " object " + std::to_string(static_cast<int>(object)));
+        test::on_every_target([&] {
+            SCOPED_TRACE("object " + std::to_string(static_cast<int>(object)));
             auto rays = std::make_unique<stage::Rays>();
             auto all = std::make_unique<stage::Hits>();
             auto later = std::make_unique<stage::Hits>();
@@ -293,20 +278,16 @@ TEST(PipelineStages, PartsWorkedOutLaterHaveTheBitsOfPartsWorkedOutAtOnce) {
             if (object != Object::SpherePlane) {
                 EXPECT_GT(empty, 0) << "some grid met nothing";
             }
-        }
+        });
     }
 }
 
 TEST(PipelineStages, SquareHitsAreTheClosedFormOnEveryTarget) {
-    test::TargetScope restore;
     RenderOptions o;
     o.width = o.height = 32;
     o.object = Object::Plane;
     o.camera.position[0] = 0.5f;  // off-axis, so the square is seen at an angle
-    for (const std::string& target : simd::available_targets()) {
-        std::string error;
-        ASSERT_TRUE(simd::use_target(target, error)) << error;
-        SCOPED_TRACE(target);
+    test::on_every_target([&] {
         const HandCamera cam(o);
         for (auto [x0, y0] : {std::pair{0, 0}, std::pair{16, 16}}) {
             Grid g(o, x0, y0, 16, 16);
@@ -329,7 +310,7 @@ TEST(PipelineStages, SquareHitsAreTheClosedFormOnEveryTarget) {
                 expect_near3(g.hits->dPdv, l, cam.to_camera({0, -2, 0}), 1e-6, "dPdv");
             }
         }
-    }
+    });
 }
 
 TEST(PipelineStages, GaussianWeightsAreTheFormula) {
@@ -486,7 +467,6 @@ TEST(PipelineStages, AtThePoleTheSphereTangentsStayFiniteAndTheClosedForm) {
     // The camera over the pole (world +y, object +z), the frame odd so that the middle pixel's ray
     // is the axis itself: there x = y = 0 and phi = atan(0, 0) = 0, so cos theta = 0, dPdu = 0 and
     // dPdv = pi (-1, 0, 0) in object space; around it the closed form, as above, where dPdu is small.
-    test::TargetScope restore;
     RenderOptions o;
     o.width = o.height = 33;
     o.object = Object::Sphere;
@@ -495,10 +475,7 @@ TEST(PipelineStages, AtThePoleTheSphereTangentsStayFiniteAndTheClosedForm) {
     o.camera.position[2] = 0;
     const stage::View view = stage::make_view(o);
     const stage::RayFrame frame(o, view);
-    for (const std::string& target : simd::available_targets()) {
-        std::string error;
-        ASSERT_TRUE(simd::use_target(target, error)) << error;
-        SCOPED_TRACE(target);
+    test::on_every_target([&] {
         auto rays = std::make_unique<stage::Rays>();
         auto hits = std::make_unique<stage::Hits>();
         stage::camera_rays(frame, 8, 8, 16, 16, 0, *rays);
@@ -535,7 +512,7 @@ TEST(PipelineStages, AtThePoleTheSphereTangentsStayFiniteAndTheClosedForm) {
                           dot(du_w, D3{view.forward.x, view.forward.y, view.forward.z})};
             expect_near3(hits->dPdu, l, du_c, 2e-5, "dPdu");
         }
-    }
+    });
 }
 
 TEST(PipelineStages, NormalizesShortFormHasItsBitsWhereverTheLengthIsOrdinary) {

@@ -1,5 +1,6 @@
 // Renderer tests: pixels against an independent ray cast and the native brick, lit and unlit sides
 // of the sphere, the background, the same image for any thread count, and cancelling.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 
@@ -31,6 +32,12 @@ rsl::Vec3 ray(int x, int y, int w, int h) {
     float cx = (2 * (static_cast<float>(x) + 0.5f) / static_cast<float>(w) - 1) * t;
     float cy = (1 - 2 * (static_cast<float>(y) + 0.5f) / static_cast<float>(h)) * t;
     return rsl::normalize(rsl::Vec3(cx, cy, 1.0f));
+}
+
+// The crop window [0.3, 0.7] x [0.1, 0.45] of the frame, or the whole frame.
+void set_crop(render::RenderOptions& opt, bool crop) {
+    const float window[4] = {0.3f, 0.7f, 0.1f, 0.45f}, whole[4] = {0.0f, 1.0f, 0.0f, 1.0f};
+    std::copy_n(crop ? window : whole, 4, opt.crop);
 }
 
 }  // namespace
@@ -300,10 +307,7 @@ TEST(Render, EveryPixelIsWrittenOverWhateverTheImageHeld) {
     for (render::Filter filter : {render::Filter::Box, render::Filter::Gaussian})
         for (bool crop : {false, true}) {
             opt.filter = filter;
-            opt.crop[0] = crop ? 0.3f : 0.0f;
-            opt.crop[1] = crop ? 0.7f : 1.0f;
-            opt.crop[2] = crop ? 0.1f : 0.0f;
-            opt.crop[3] = crop ? 0.45f : 1.0f;
+            set_crop(opt, crop);
             render::Image fresh, reused;
             render::RenderStats stats;
             std::string err;
@@ -334,10 +338,7 @@ TEST(Render, WithoutAlphaTheColourIsTheSameAndAlphaStaysEmpty) {
             for (bool crop : {false, true}) {
                 opt.filter = filter;
                 opt.spp = spp;
-                opt.crop[0] = crop ? 0.3f : 0.0f;
-                opt.crop[1] = crop ? 0.7f : 1.0f;
-                opt.crop[2] = crop ? 0.1f : 0.0f;
-                opt.crop[3] = crop ? 0.45f : 1.0f;
+                set_crop(opt, crop);
                 render::Image with, without;
                 render::RenderStats stats;
                 std::string err;
